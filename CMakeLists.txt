@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.20)
+project(ChuteLab VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CHUTELAB_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
+option(CHUTELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CHUTELAB_TESTS "Build the GoogleTest suite" ON)
+option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CHUTELAB_NATIVE AND NOT CHUTELAB_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(CHUTELAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 RenderingAnnotation
+  RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle
+  FiltersSources FiltersCore IOImage RenderingFreeType)
+if(CHUTELAB_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+
+# The engine and everything that does not draw: model, engine, chute, measure, io.
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
+  src/model/*.cpp src/engine/*.cpp src/chute/*.cpp src/measure/*.cpp src/io/*.cpp)
+add_library(chutelab_core STATIC ${CORE_SOURCES})
+target_include_directories(chutelab_core PUBLIC src ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(chutelab_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+target_compile_definitions(chutelab_core PUBLIC CHUTELAB_VERSION="${PROJECT_VERSION}"
+  CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# What a user looks at: VTK files, off-screen images, plots, movies.
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
+if(RENDER_SOURCES)
+  add_library(chutelab_render STATIC ${RENDER_SOURCES})
+  target_include_directories(chutelab_render PUBLIC render)
+  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES})
+  vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
+endif()
+
+# The command-line program and its drivers.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(chutelab ${APP_SOURCES})
+target_link_libraries(chutelab PRIVATE chutelab_core CLI11::CLI11)
+if(TARGET chutelab_render)
+  target_link_libraries(chutelab PRIVATE chutelab_render)
+endif()
+if(MPI_C_FOUND)
+  target_link_libraries(chutelab PRIVATE MPI::MPI_C)
+  target_compile_definitions(chutelab PRIVATE CHUTELAB_HAVE_MPI=1)
+endif()
+# The off-screen GL shim resolves GLX entry points from the executable itself.
+set_target_properties(chutelab PROPERTIES ENABLE_EXPORTS ON)
+
+if(CHUTELAB_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(chutelab_tests ${TEST_SOURCES})
+  target_link_libraries(chutelab_tests PRIVATE chutelab_core GTest::gtest GTest::gtest_main)
+  if(TARGET chutelab_render)
+    target_link_libraries(chutelab_tests PRIVATE chutelab_render)
+  endif()
+  set_target_properties(chutelab_tests PROPERTIES ENABLE_EXPORTS ON)
+  target_compile_definitions(chutelab_tests PRIVATE
+    CHUTELAB_BINARY="$<TARGET_FILE:chutelab>" CHUTELAB_SCENES="${CMAKE_SOURCE_DIR}/scenes")
+  add_dependencies(chutelab_tests chutelab)
+  gtest_discover_tests(chutelab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,14 @@
+#pragma once
+// Each driver adds its subcommand(s) to the CLI11 app; main.cpp only lists them.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace chute {
+
+void add_run_commands(CLI::App& app);   // run, check, demo
+void add_keys_command(CLI::App& app);   // keys
+
+// Folder of the ready scenes (next to the executable's source tree or installed).
+std::string scenes_dir();
+
+}  // namespace chute

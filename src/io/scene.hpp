@@ -1,0 +1,52 @@
+#pragma once
+// A validated scene: the user's TOML checked against the schema (unknown keys, types, ranges,
+// contradictions), with every default filled in. Modules read their own keys from it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "io/scene_error.hpp"
+
+namespace chute {
+
+class Scene {
+ public:
+  // overrides are "key=value" strings (--set); value is TOML (bare words are strings).
+  static Scene from_file(const std::string& path, const std::vector<std::string>& overrides = {});
+  static Scene from_string(const std::string& text, const std::vector<std::string>& overrides = {},
+                           const std::string& name = "scene");
+
+  double num(const std::string& path) const;
+  std::int64_t integer(const std::string& path) const;
+  bool boolean(const std::string& path) const;
+  std::string str(const std::string& path) const;
+  bool is_set(const std::string& path) const;  // given by the user (file or --set)
+
+  // Custom [[stage]] items (empty when the default protocol applies).
+  std::size_t stage_count() const;
+  double stage_num(std::size_t i, const std::string& key) const;
+  bool stage_bool(std::size_t i, const std::string& key) const;
+  std::string stage_str(std::size_t i, const std::string& key) const;
+
+  std::string resolved_toml() const;  // every key, defaults filled in
+  const std::string& name() const { return name_; }
+  const std::string& source_dir() const { return dir_; }  // relative paths resolve here
+  std::string resolve_path(const std::string& p) const;
+
+  // Applies one "key=value" to a table (used for --set and by sweeps).
+  static void apply_override(toml::table& t, const std::string& kv);
+
+ private:
+  void validate_and_resolve();
+  const toml::node* get(const std::string& path) const;
+
+  toml::table user_, resolved_;
+  std::string name_, dir_;
+};
+
+// Levenshtein-nearest schema key, for "did you mean" messages ("" if nothing is close).
+std::string nearest_key(const std::string& path);
+
+}  // namespace chute

@@ -1,0 +1,110 @@
+#include "io/scene_schema.hpp"
+
+namespace chute {
+
+namespace {
+using K = KeyType;
+const double kInf = 1e300;
+
+std::vector<KeySpec> make_schema() {
+  return {
+      // ---- the run ----
+      {"name", K::String, "\"\"", 0, 0, "", "Label of the scene (defaults to the file name)"},
+      {"seed", K::Integer, "1", 0, 2147483647, "", "Seed of every random choice (base, grains)"},
+      {"initial_state", K::String, "\"\"", 0, 0, "",
+       "Start from this state file (.h5 ChuteLab state or LAMMPS data file) instead of building"},
+      // ---- box ----
+      {"box.lx", K::Number, "25.3", 4.0, 1e4, "d", "Box length along the flow (x), periodic"},
+      {"box.ly", K::Number, "20.0", 4.0, 1e4, "d", "Box width (y), periodic"},
+      {"box.h", K::Number, "20.0", 0.0, 500.0, "d",
+       "Nominal flow height H = N d² / (lx ly): sets the number N of flowing grains"},
+      // ---- grains ----
+      {"grains.d_min", K::Number, "0.9", 0.5, 1.0, "d", "Smallest diameter (uniform distribution)"},
+      {"grains.d_max", K::Number, "1.1", 1.0, 1.5, "d", "Largest diameter; mean mass is 1"},
+      // ---- contact law ----
+      {"contact.k_n", K::Number, "5.6e6", 1.0, 1e10, "mg/d", "Normal stiffness (k0 = 5.6e6)"},
+      {"contact.kt_over_kn", K::Number, "0.2857142857142857", 0.0, 10.0, "",
+       "Tangential stiffness as a fraction of k_n (paper: 2/7)"},
+      {"contact.e_n", K::Number, "0.88", 0.01, 1.0, "",
+       "Normal restitution targeted by the damping (restitution damping)"},
+      {"contact.damping", K::String, "\"restitution\"", 0, 0, "",
+       "restitution: every pair rebounds with e_n; per_mass: γ_n per unit effective mass "
+       "(LAMMPS gran/hooke); none: elastic",
+       {"restitution", "per_mass", "none"}},
+      {"contact.gamma_n", K::Number, "0.0", 0.0, 1e8, "sqrt(g/d)",
+       "γ_n per unit effective mass (per_mass damping only; 0 = derive from e_n for the mean "
+       "pair)"},
+      {"contact.gamma_t", K::Number, "0.0", 0.0, 1e8, "sqrt(g/d)",
+       "Tangential damping per unit effective mass (paper: 0)"},
+      {"contact.mu", K::Number, "0.5", 0.0, 100.0, "", "Grain–grain friction coefficient"},
+      // ---- time step ----
+      {"time.n_c", K::Number, "50", 4.0, 1e6, "",
+       "Steps per contact time: dt = t_c / n_c (t_c of a mean pair)"},
+      {"time.dt", K::Number, "0.0", 0.0, 1.0, "sqrt(d/g)",
+       "Time step given directly (0 = derive from n_c; give one of the two)"},
+      // ---- bumpy base ----
+      {"base.depth", K::Number, "3.0", 0.5, 20.0, "d",
+       "Keep grains whose centre lies within this depth below the packing's top layer"},
+      {"base.pack_height", K::Number, "7.0", 2.0, 50.0, "d",
+       "Height of the static packing poured at θ = 0 to cut the base from"},
+      {"base.k_n", K::Number, "2e4", 1.0, 1e10, "mg/d", "Stiffness used while pouring the packing"},
+      {"base.e_n", K::Number, "0.3", 0.01, 1.0, "", "Restitution while pouring (settles fast)"},
+      {"base.mu", K::Number, "0.5", 0.0, 100.0, "", "Friction while pouring"},
+      {"base.settle_ke", K::Number, "1e-6", 0.0, 1.0, "mgd",
+       "Pouring ends when the kinetic energy per grain falls below this"},
+      {"base.max_time", K::Number, "200.0", 1.0, 1e5, "sqrt(d/g)", "Longest pouring time"},
+      {"base.cache", K::Bool, "true", 0, 0, "", "Reuse a base built before for the same inputs"},
+      {"base.cache_dir", K::String, "\"\"", 0, 0, "",
+       "Where bases are cached (default: $XDG_CACHE_HOME/chutelab or ~/.cache/chutelab)"},
+      // ---- flow and protocol ----
+      {"flow.theta_deg", K::Number, "24.0", 0.0, 89.0, "deg", "Final inclination θ"},
+      {"protocol.erase_theta_deg", K::Number, "40.0", 0.0, 89.0, "deg",
+       "Inclination of the first stage, which erases the initial state"},
+      {"protocol.erase_duration", K::Number, "20.0", 0.0, 1e6, "sqrt(d/g)",
+       "Duration of the erase stage"},
+      {"protocol.relax_duration", K::Number, "100.0", 0.0, 1e7, "sqrt(d/g)",
+       "Time at θ before measuring (relaxation to the steady state)"},
+      {"protocol.measure_duration", K::Number, "100.0", 0.0, 1e7, "sqrt(d/g)",
+       "Time at θ during which observers measure"},
+      {"stage[].name", K::String, "\"stage\"", 0, 0, "", "Custom stage: its name"},
+      {"stage[].theta_deg", K::Number, "24.0", 0.0, 89.0, "deg", "Custom stage: inclination"},
+      {"stage[].duration", K::Number, "10.0", 0.0, 1e7, "sqrt(d/g)",
+       "Custom stage: duration (the longest, for end conditions)"},
+      {"stage[].measure", K::Bool, "false", 0, 0, "", "Custom stage: observers measure in it"},
+      {"stage[].until", K::String, "\"duration\"", 0, 0, "",
+       "Custom stage: end condition: the full duration, or earlier once the flow is arrested "
+       "or steady",
+       {"duration", "arrested", "steady"}},
+      // ---- neighbour lists ----
+      {"neighbor.skin", K::Number, "0.2", 0.01, 2.0, "d", "Verlet skin"},
+      {"neighbor.sort", K::Bool, "true", 0, 0, "", "Sort grains by cell at each rebuild"},
+      // ---- output ----
+      {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
+       "Wall seconds between progress lines when output is not a terminal"},
+      {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+  };
+}
+}  // namespace
+
+const std::vector<KeySpec>& scene_schema() {
+  static const std::vector<KeySpec> s = make_schema();
+  return s;
+}
+
+const KeySpec* find_key(const std::string& path) {
+  for (const auto& k : scene_schema())
+    if (k.path == path) return &k;
+  return nullptr;
+}
+
+std::string type_name(KeyType t) {
+  switch (t) {
+    case KeyType::Number: return "number";
+    case KeyType::Integer: return "integer";
+    case KeyType::Bool: return "boolean";
+    case KeyType::String: return "string";
+  }
+  return "?";
+}
+
+}  // namespace chute

@@ -1,0 +1,26 @@
+#pragma once
+// ChuteLab state files (.h5): grains, the full pair list with tangential history and sliding
+// flags, forces, and the clock. Enough to continue a run bit for bit. Layout: docs/formats.md.
+#include <string>
+
+#include "engine/engine.hpp"
+
+namespace chute {
+
+inline constexpr std::int64_t kStateFormatVersion = 1;
+
+struct StateMeta {
+  Box box;
+  double z_base = 0.0;  // base surface height (profiles' z = 0)
+  std::string scene_toml;  // the resolved scene that produced the state ("" if none)
+};
+
+void write_state(const std::string& path, const EngineState& s, const StateMeta& meta);
+// Throws H5Error / std::runtime_error with a clear message for anything inconsistent.
+EngineState read_state(const std::string& path, StateMeta* meta = nullptr);
+
+// Only the fixed grains of a state (the cached base).
+void write_grains(const std::string& path, const Grains& g, const Box& box, double z_top);
+Grains read_grains(const std::string& path, Box* box = nullptr, double* z_top = nullptr);
+
+}  // namespace chute
