@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages ChuteLab needs (only those missing), then configures and
+# builds in Release. Sourced by demo.sh and test.sh; usable alone: bash scripts/setup.sh [BUILD_DIR] [cmake args...]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build}"; shift || true
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libhdf5-dev libvtk9-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+  libgtest-dev libopenmpi-dev openmpi-bin
+  libosmesa6-dev ffmpeg
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=""; [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  # --no-install-recommends: the recommended paraview package would remove libvtk9-dev.
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build" -j"$(nproc)"
