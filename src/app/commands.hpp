@@ -7,8 +7,12 @@ namespace chute {
 
 void add_run_commands(CLI::App& app);   // run, check, demo
 void add_keys_command(CLI::App& app);   // keys
+void add_convert_command(CLI::App& app);  // convert (cmd_convert.cpp)
+void add_bench_commands(CLI::App& app);   // bench, bench-worker (cmd_bench.cpp)
 
 // Folder of the ready scenes (next to the executable's source tree or installed).
 std::string scenes_dir();
+// Folder of the benchmark's LAMMPS/LIGGGHTS input templates (bench/).
+std::string bench_dir();
 
 }  // namespace chute

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "chute/base_builder.hpp"
+#include "io/lammps_data.hpp"
 #include "io/state_file.hpp"
 
 namespace chute {
@@ -117,6 +118,25 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
   if (!init.empty()) {
     if (!fs::exists(init))
       throw SceneError("initial_state", "file '" + init + "' does not exist");
+    if (!is_hdf5_file(init)) {
+      // A LAMMPS data file (type 2 = frozen base): grains only, the engine evaluates forces.
+      LammpsData d;
+      try {
+        d = read_lammps_data(init);
+      } catch (const std::exception& e) {
+        throw SceneError("initial_state", std::string("cannot read '") + init + "': " + e.what());
+      }
+      if (std::fabs(d.box.lx - cfg.box.lx) > 1e-9 || std::fabs(d.box.ly - cfg.box.ly) > 1e-9)
+        throw SceneError("initial_state", "the data file's box " + fmt(d.box.lx) + " x " + fmt(d.box.ly) +
+                                              " differs from the scene's box.lx x box.ly = " + fmt(cfg.box.lx) +
+                                              " x " + fmt(cfg.box.ly));
+      out.grains = std::move(d.grains);
+      out.n_base = out.grains.count_fixed();
+      out.n_flowing = out.grains.size() - out.n_base;
+      out.z_base = out.n_base ? base_surface_height(out.grains, cfg.box) : 0.0;
+      out.base_source = init;
+      return out;
+    }
     StateMeta meta;
     try {
       out.state = std::make_unique<EngineState>(read_state(init, &meta));

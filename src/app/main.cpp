@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   chute::add_run_commands(app);
   chute::add_keys_command(app);
+  chute::add_convert_command(app);
+  chute::add_bench_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
