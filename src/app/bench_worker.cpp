@@ -89,6 +89,12 @@ int bench_worker(const WorkerArgs& a) {
     j["particle_steps_per_s"] = out.particle_steps_per_s;
     j["tau_per_s"] = double(e->step() - step0) * cfg.model.dt / out.wall_s;
     j["neighbor_builds"] = e->neighbor_builds();
+    {
+      std::size_t touching = 0;
+      for (auto t : e->pairs().touching) touching += t;
+      j["pairs"] = e->pairs().size();
+      j["touching_pairs"] = touching;
+    }
     j["engine_bytes"] = double(e->memory_bytes());
     j["rss_growth_kb"] = double(rss1 - rss0);
     j["peak_rss_kb"] = ru.ru_maxrss;

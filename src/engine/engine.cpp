@@ -35,7 +35,7 @@ Engine::Engine(Grains grains, Box box, ModelParams model, EngineOptions opt)
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   list_.history_size = p_.history_size();
-  set_theta(0.0);
+  apply_theta(0.0);
   nb_.build(g_, box_, list_);
   evaluate_setup();
 }
@@ -47,7 +47,7 @@ Engine::Engine(EngineState s, Box box, ModelParams model, EngineOptions opt)
   nb_ = NeighborBuilder(opt_.neighbor);
   nb_.restore(std::move(s.x_at_build), s.builds);
   list_.set_history_size(p_.history_size());
-  set_theta(s.theta_deg);
+  apply_theta(s.theta_deg);  // the saved forces already hold this gravity
 }
 
 void Engine::set_model(const ModelParams& p) {
@@ -56,6 +56,17 @@ void Engine::set_model(const ModelParams& p) {
 }
 
 void Engine::set_theta(double deg) {
+  const Vec3 old = grav_;
+  apply_theta(deg);
+  // Gravity changes now: the stored forces (used by the next half kick) get the new gravity,
+  // as if they had been evaluated with it (LAMMPS's fix gravity does the same at setup).
+  const Vec3 dg = grav_ - old;
+  const std::size_t n = g_.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!g_.fixed[i]) g_.f[i] += g_.m[i] * dg;
+}
+
+void Engine::apply_theta(double deg) {
   theta_ = deg;
   const double t = deg * M_PI / 180.0;
   grav_ = Vec3(std::sin(t), 0.0, -std::cos(t));

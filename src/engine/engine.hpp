@@ -39,7 +39,7 @@ class Engine {
 
   // Parameter changes take effect at the next step; contact history is kept.
   void set_model(const ModelParams& p);
-  void set_theta(double deg);
+  void set_theta(double deg);  // also updates the gravity in the stored forces
   void set_z_base(double z) { z_base_ = z; }  // reported in snapshots
   double z_base() const { return z_base_; }
 
@@ -70,6 +70,7 @@ class Engine {
   template <class L>
   void run(const L& law, std::int64_t nsteps, bool record_last);
   void evaluate_setup();
+  void apply_theta(double deg);  // sets θ and the gravity vector only
 
   Grains g_;
   Box box_;
@@ -82,7 +83,7 @@ class Engine {
   std::vector<ContactRecord> compact_;
   EnergyTally tally_;
   double elastic_ = 0.0;
-  Vec3 grav_;
+  Vec3 grav_ = Vec3::Zero();
   double theta_ = 0.0;
   double z_base_ = 0.0;
   double time_ = 0.0;

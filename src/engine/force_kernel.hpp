@@ -90,7 +90,7 @@ void compute_forces(Grains& g, const Box& box, PairList& list, const L& law, con
         geo.vn = vr.dot(geo.n);
         const Vec3 wr = ri * wi + g.r[j] * g.w[j];
         geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
-        geo.dt = dt;
+        geo.dt = update_history ? dt : 0.0;  // setup: the springs as they are (LAMMPS: no shear update)
         ContactHistory h;
         if constexpr (hs > 0) {
           if (update_history) {
