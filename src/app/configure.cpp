@@ -55,9 +55,12 @@ ChuteConfig chute_config(const Scene& s) {
                                       fmt(c.d_min) + " at k_n = " + fmt(m.k_n) +
                                       "); allowed: (0, " + fmt(lim.dt_stable) + "]");
   } else {
-    m.dt = lim.t_contact_mean / s.num("time.n_c");
+    const double n_c = s.num("time.n_c") > 0 ? s.num("time.n_c") : 50.0;
+    if (n_c < 4.0)
+      throw SceneError("time.n_c", "value " + fmt(n_c) + " is below 4 steps per contact; allowed: [4, 1e6] (or 0 for the default 50)");
+    m.dt = lim.t_contact_mean / n_c;
     if (m.dt > lim.dt_stable)
-      throw SceneError("time.n_c", "value " + fmt(s.num("time.n_c")) + " gives dt = " + fmt(m.dt) +
+      throw SceneError("time.n_c", "value " + fmt(n_c) + " gives dt = " + fmt(m.dt) +
                                        " beyond the stability bound " + fmt(lim.dt_stable) +
                                        "; allowed: n_c >= " + fmt(lim.t_contact_mean / lim.dt_stable));
   }

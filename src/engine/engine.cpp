@@ -35,6 +35,7 @@ Engine::Engine(Grains grains, Box box, ModelParams model, EngineOptions opt)
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   list_.history_size = p_.history_size();
+  grav_ = Vec3::Zero();
   set_theta(0.0);
   nb_.build(g_, box_, list_);
   evaluate_setup();
@@ -47,7 +48,10 @@ Engine::Engine(EngineState s, Box box, ModelParams model, EngineOptions opt)
   nb_ = NeighborBuilder(opt_.neighbor);
   nb_.restore(std::move(s.x_at_build), s.builds);
   list_.set_history_size(p_.history_size());
-  set_theta(s.theta_deg);
+  // The saved forces already include the saved angle's gravity: set it without touching them.
+  theta_ = s.theta_deg;
+  const double t = theta_ * M_PI / 180.0;
+  grav_ = Vec3(std::sin(t), 0.0, -std::cos(t));
 }
 
 void Engine::set_model(const ModelParams& p) {
@@ -58,7 +62,15 @@ void Engine::set_model(const ModelParams& p) {
 void Engine::set_theta(double deg) {
   theta_ = deg;
   const double t = deg * M_PI / 180.0;
-  grav_ = Vec3(std::sin(t), 0.0, -std::cos(t));
+  set_gravity(Vec3(std::sin(t), 0.0, -std::cos(t)));
+}
+
+void Engine::set_gravity(const Vec3& g) {
+  // The stored forces include gravity: swap it, so the next half kick already uses the new one.
+  const Vec3 dg = g - grav_;
+  for (std::size_t i = 0; i < g_.size(); ++i)
+    if (!g_.fixed[i]) g_.f[i] += g_.m[i] * dg;
+  grav_ = g;
 }
 
 // Instantiates the step loop for exactly the parts the model uses.

@@ -40,7 +40,7 @@ class Engine {
   // Parameter changes take effect at the next step; contact history is kept.
   void set_model(const ModelParams& p);
   void set_theta(double deg);  // gravity of magnitude 1 tilted by θ (flow along +x)
-  void set_gravity(const Vec3& g) { grav_ = g; }  // any other body force per unit mass
+  void set_gravity(const Vec3& g);  // any other body force per unit mass
   void set_z_base(double z) { z_base_ = z; }  // reported in snapshots
   double z_base() const { return z_base_; }
 

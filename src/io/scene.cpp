@@ -230,8 +230,11 @@ Scene Scene::from_string(const std::string& text, const std::vector<std::string>
 void Scene::validate_and_resolve() {
   validate_table(user_, "");
   resolved_ = user_;
+  const bool custom_stages = user_.contains("stage");
   for (const auto& k : scene_schema()) {
     if (k.path.rfind("stage[]", 0) == 0) continue;
+    // Custom stages replace the default protocol: its keys are not filled in (nor allowed).
+    if (custom_stages && k.path.rfind("protocol.", 0) == 0) continue;
     const auto dot = k.path.rfind('.');
     toml::table& parent = dot == std::string::npos ? resolved_ : ensure_table(resolved_, k.path.substr(0, dot));
     const std::string leaf = dot == std::string::npos ? k.path : k.path.substr(dot + 1);
@@ -255,7 +258,7 @@ void Scene::validate_and_resolve() {
   if (num("grains.d_min") > num("grains.d_max"))
     throw SceneError("grains.d_min", "value " + fmt_num(num("grains.d_min")) +
                                          " exceeds grains.d_max = " + fmt_num(num("grains.d_max")));
-  if (is_set("time.dt") && is_set("time.n_c"))
+  if (num("time.dt") > 0 && num("time.n_c") > 0)
     throw SceneError("time.dt", "time.dt and time.n_c are both given; give one of the two");
   if (stage_count() > 0)
     for (const char* k : {"protocol.erase_theta_deg", "protocol.erase_duration",
@@ -263,14 +266,16 @@ void Scene::validate_and_resolve() {
       if (is_set(k))
         throw SceneError(k, "custom [[stage]] blocks replace the default protocol; remove " +
                                 std::string(k) + " or the [[stage]] blocks");
-  if (str("contact.damping") != "per_mass" && is_set("contact.gamma_n"))
+  if (str("contact.damping") != "per_mass" && num("contact.gamma_n") > 0)
     throw SceneError("contact.gamma_n", "only used with contact.damping = \"per_mass\" (it is \"" +
                                             str("contact.damping") + "\")");
 }
 
 const toml::node* Scene::get(const std::string& path) const {
   if (!find_key(path)) throw SceneError(path, "not a schema key (program error)");
-  return resolved_.at_path(path).node();
+  const toml::node* n = resolved_.at_path(path).node();
+  if (!n) throw SceneError(path, "not used by this scene (custom [[stage]] blocks replace protocol.*)");
+  return n;
 }
 
 double Scene::num(const std::string& path) const {

@@ -38,8 +38,9 @@ std::vector<KeySpec> make_schema() {
        "Tangential damping per unit effective mass (paper: 0)"},
       {"contact.mu", K::Number, "0.5", 0.0, 100.0, "", "Grain–grain friction coefficient"},
       // ---- time step ----
-      {"time.n_c", K::Number, "50", 4.0, 1e6, "",
-       "Steps per contact time: dt = t_c / n_c (t_c of a mean pair)"},
+      {"time.n_c", K::Number, "0", 0.0, 1e6, "",
+       "Steps per contact time: dt = t_c / n_c (t_c of a mean pair); 0 = 50 unless time.dt is "
+       "given"},
       {"time.dt", K::Number, "0.0", 0.0, 1.0, "sqrt(d/g)",
        "Time step given directly (0 = derive from n_c; give one of the two)"},
       // ---- bumpy base ----
