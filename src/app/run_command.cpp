@@ -15,6 +15,7 @@
 #include "io/run_folder.hpp"
 #include "io/scene.hpp"
 #include "io/state_file.hpp"
+#include "measure/health.hpp"
 
 namespace chute {
 
@@ -108,7 +109,22 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     g_stop = false;
     auto old_int = std::signal(SIGINT, on_signal);
     auto old_term = std::signal(SIGTERM, on_signal);
-    RunOutcome outcome = runner.run(&g_stop);
+    RunOutcome outcome;
+    try {
+      outcome = runner.run(&g_stop);
+    } catch (const HealthError& e) {
+      std::signal(SIGINT, old_int);
+      std::signal(SIGTERM, old_term);
+      // Keep the evidence: the state at the moment of failure, and a summary saying why.
+      write_state_atomic(dir + "/failed_state.h5", engine->state(),
+                         StateMeta{cfg.box, init.z_base, scene.resolved_toml()});
+      nlohmann::json sum{{"version", CHUTELAB_VERSION}, {"scene", scene.name()}, {"error", e.what()},
+                         {"time", engine->time()}, {"steps", engine->step()}};
+      write_text_atomic(dir + "/summary.json", sum.dump(2) + "\n");
+      std::fprintf(stderr, "error: run stopped by a health check: %s\nstate saved in %s/failed_state.h5\n",
+                   e.what(), dir.c_str());
+      return 4;
+    }
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
 

@@ -18,7 +18,8 @@ struct RunArgs {
   bool resume = false;               // continue the run folder's last checkpoint
 };
 
-// Returns the process exit code (0 ok, 1 failure, 2 bad input, 3 interrupted).
+// Returns the process exit code (0 ok, 1 failure, 2 bad input, 3 interrupted, 4 a health
+// check stopped the run: failed_state.h5 and summary.json say where and why).
 int run_scene(const RunArgs& a, nlohmann::json* summary_out = nullptr);
 // Validates a scene without running it; prints what would run. Returns the exit code.
 int check_scene(const std::string& path, const std::vector<std::string>& sets);

@@ -83,6 +83,17 @@ std::vector<KeySpec> make_schema() {
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},
       {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+      // ---- health checks ----
+      {"health.interval", K::Number, "0.5", 1e-6, 1e6, "sqrt(d/g)",
+       "Time between health checks (NaN, overlaps, escapes, energy balance)"},
+      {"health.max_overlap", K::Number, "0.1", 1e-6, 1.0, "d",
+       "Largest overlap allowed before the run stops (grains too soft or dt too large)"},
+      {"health.overlap_rule", K::Number, "0.01", 0.0, 1.0, "d",
+       "Rule of thumb for the mean overlap: reported as health.overlap_rule_ok"},
+      {"health.below_base", K::Number, "1.0", 0.0, 100.0, "d",
+       "How far below the base surface a flowing grain centre may go before the run stops"},
+      {"health.max_height", K::Number, "1000.0", 1.0, 1e7, "d",
+       "How far above the base surface a grain may go before the run stops"},
   };
 }
 }  // namespace
