@@ -3,6 +3,10 @@
 
 #include "app/configure.hpp"
 #include "io/scene.hpp"
+#include "io/scene_schema.hpp"
+
+#include <fstream>
+#include <sstream>
 
 using namespace chute;
 
@@ -79,4 +83,14 @@ TEST(Scene, TimeStepBeyondStabilityIsRefusedWithTheBound) {
   const std::string e = error_of(base + "[time]\ndt = " + std::to_string(1.01 * lim.dt_stable) + "\n");
   EXPECT_NE(e.find("time.dt"), std::string::npos);
   EXPECT_NE(e.find("stability bound"), std::string::npos);
+}
+
+TEST(Scene, DocsListEveryKey) {
+  std::ifstream f(std::string(CHUTELAB_SOURCE_DIR) + "/docs/scenes.md");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& k : scene_schema())
+    EXPECT_NE(doc.find("`" + k.path + "`"), std::string::npos)
+        << k.path << " is missing from docs/scenes.md: run scripts/gen-docs.sh";
 }

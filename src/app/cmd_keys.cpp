@@ -9,6 +9,7 @@ namespace chute {
 
 static std::string range_text(const KeySpec& k) {
   std::ostringstream o;
+  o.precision(10);
   if (k.type == KeyType::Number || k.type == KeyType::Integer) {
     o << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
   } else if (!k.choices.empty()) {
