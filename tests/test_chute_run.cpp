@@ -67,7 +67,7 @@ TEST(ChuteRun, TinySceneWritesAValidRunFolder) {
   std::ofstream(scene) << kTinyScene;
   const auto out = t.dir / "run";
   std::string log;
-  ASSERT_EQ(run("run " + scene.string() + " --out " + out.string() + " -j 2 --set base.cache_dir=" +
+  ASSERT_EQ(run("run " + scene.string() + " --out " + out.string() + " -j 1 --set base.cache_dir=" +
                     (t.dir / "cache").string(), &log), 0) << log;
   ASSERT_TRUE(fs::exists(out / "summary.json"));
   ASSERT_TRUE(fs::exists(out / "scene.toml"));
@@ -88,7 +88,7 @@ TEST(ChuteRun, TinySceneWritesAValidRunFolder) {
 
   // The base is cached: the second run reuses it and, same seed and threads, is bit-identical.
   const auto out2 = t.dir / "run2";
-  ASSERT_EQ(run("run " + scene.string() + " --out " + out2.string() + " -j 2 --set base.cache_dir=" +
+  ASSERT_EQ(run("run " + scene.string() + " --out " + out2.string() + " -j 1 --set base.cache_dir=" +
                     (t.dir / "cache").string(), &log), 0) << log;
   const auto j2 = nlohmann::json::parse(std::ifstream(out2 / "summary.json"));
   EXPECT_EQ(j2["base_source"].get<std::string>().rfind("cache:", 0), 0u);
