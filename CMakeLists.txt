@@ -14,6 +14,8 @@ option(CHUTELAB_TESTS "Build the GoogleTest suite" ON)
 option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# sqrt without the errno branch (nothing reads errno), so the contact loop can vectorise.
+add_compile_options(-fno-math-errno)
 if(CHUTELAB_NATIVE AND NOT CHUTELAB_SANITIZE)
   add_compile_options(-march=native)
 endif()

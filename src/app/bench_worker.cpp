@@ -74,6 +74,8 @@ int bench_worker(const WorkerArgs& a) {
       obs = make_observers(scene, cfg, obs_dir);
       for (auto& o : obs) runner.add(o.get());
     }
+    struct rusage ru0 {};
+    ::getrusage(RUSAGE_SELF, &ru0);
     const RunOutcome out = runner.run();
     const long rss1 = current_rss_kb();
     struct rusage ru {};
@@ -82,6 +84,8 @@ int bench_worker(const WorkerArgs& a) {
     nlohmann::json j;
     j["steps"] = e->step() - step0;
     j["wall_s"] = out.wall_s;
+    auto secs = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    j["cpu_s"] = secs(ru.ru_utime) + secs(ru.ru_stime) - secs(ru0.ru_utime) - secs(ru0.ru_stime);
     j["grains"] = e->grains().size();
     j["frozen"] = e->grains().count_fixed();
     j["threads"] = a.threads;

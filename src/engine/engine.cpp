@@ -108,40 +108,53 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
   const int T = opt_.threads;
-  for (std::int64_t s = 0; s < nsteps; ++s) {
+  const double lim2 = 0.25 * nb_.options().skin * nb_.options().skin;
+  // One pass over the grains between two force evaluations: the second half kick of the last
+  // step (except on the first), the first half kick and the drift of the next, gravity's work
+  // (m g · Δx over the drift) and the rebuild test (a grain moved more than skin/2).
+  auto kick_drift = [&](bool second_kick_first) {
     double gw = 0.0;
-    // First half kick and drift; gravity's work is m g · Δx over the drift.
-#pragma omp parallel for num_threads(T) schedule(static) reduction(+ : gw)
+    int moved = 0;
+    const bool have_build = nb_.x_at_build().size() == n;
+    const Vec3* x0 = nb_.x_at_build().data();
+#pragma omp parallel for num_threads(T) schedule(static) reduction(+ : gw) reduction(| : moved)
     for (std::size_t i = 0; i < n; ++i) {
       if (g_.fixed[i]) continue;
-      g_.v[i] += half * g_.inv_m[i] * g_.f[i];
-      g_.w[i] += half * g_.inv_I[i] * g_.t[i];
+      const Vec3 dv = half * g_.inv_m[i] * g_.f[i], dw = half * g_.inv_I[i] * g_.t[i];
+      if (second_kick_first) {
+        g_.v[i] += dv;
+        g_.w[i] += dw;
+      }
+      g_.v[i] += dv;
+      g_.w[i] += dw;
       const Vec3 dx = dt * g_.v[i];
       g_.x[i] += dx;
       gw += g_.m[i] * grav_.dot(dx);
+      if (have_build) moved |= (g_.x[i] - x0[i]).squaredNorm() > lim2;
     }
     tally_.gravity_work += gw;
-    if (nb_.needs_rebuild(g_)) nb_.build(g_, box_, list_);
+    return moved != 0 || !have_build;
+  };
+  bool rebuild = kick_drift(false);
+  for (std::int64_t s = 0; s < nsteps; ++s) {
+    if (rebuild) nb_.build(g_, box_, list_);
     const bool rec = record_last && s == nsteps - 1;
     if (rec)
       compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_,
-                              &records_);
+                              &records_);  // touching contacts only, in pair order
     else
       compute_forces<L, false>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, nullptr,
                                nullptr);
-#pragma omp parallel for num_threads(T) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (g_.fixed[i]) continue;
-      g_.v[i] += half * g_.inv_m[i] * g_.f[i];
-      g_.w[i] += half * g_.inv_I[i] * g_.t[i];
-    }
     ++step_;
     time_ += dt;
+    if (s + 1 < nsteps) rebuild = kick_drift(true);
   }
-  if (record_last) {
-    compact_.clear();
-    for (const auto& c : records_)
-      if (c.i >= 0) compact_.push_back(c);
+  // The last step's second half kick: velocities are in step with positions between calls.
+#pragma omp parallel for num_threads(T) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (g_.fixed[i]) continue;
+    g_.v[i] += half * g_.inv_m[i] * g_.f[i];
+    g_.w[i] += half * g_.inv_I[i] * g_.t[i];
   }
 }
 
@@ -155,7 +168,7 @@ void Engine::advance_recording() {
 }
 
 Snapshot Engine::snapshot(const std::string& stage) const {
-  return Snapshot{g_, box_, p_, time_, step_, theta_, stage, false, &compact_, tally_, elastic_, z_base_};
+  return Snapshot{g_, box_, p_, time_, step_, theta_, stage, false, &records_, tally_, elastic_, z_base_};
 }
 
 EngineState Engine::state() const {
@@ -172,13 +185,15 @@ EngineState Engine::state() const {
 }
 
 std::size_t Engine::memory_bytes() const {
-  const std::size_t n = g_.size();
-  std::size_t b = n * (5 * sizeof(Vec3) + 4 * sizeof(double) + 1 + 3 * sizeof(std::int32_t));
-  b += n * sizeof(Vec3);  // positions at last build
-  b += list_.start.capacity() * 4 + list_.j.capacity() * 4 + list_.sx.capacity() * 2 +
-       list_.touching.capacity() * 2 + list_.history.capacity() * sizeof(double);
-  for (const auto& v : buf_.f) b += v.capacity() * sizeof(Vec3);
-  for (const auto& v : buf_.t) b += v.capacity() * sizeof(Vec3);
+  // Every array the engine holds, at its allocated size: grains, pair list with history,
+  // the neighbour builder (cells, previous list), force buffers and contact records.
+  const Grains& g = g_;
+  std::size_t b = (g.x.capacity() + g.v.capacity() + g.w.capacity() + g.f.capacity() + g.t.capacity()) * sizeof(Vec3) +
+                  (g.r.capacity() + g.m.capacity() + g.inv_m.capacity() + g.inv_I.capacity()) * sizeof(double) +
+                  g.fixed.capacity() + (g.id.capacity() + g.image_x.capacity() + g.image_y.capacity()) * 4;
+  b += (list_.start.capacity() + list_.j.capacity()) * 4 + list_.sx.capacity() + list_.sy.capacity() +
+       list_.touching.capacity() + list_.sliding.capacity() + list_.history.capacity() * sizeof(double);
+  b += nb_.memory_bytes() + buf_.bytes() + records_.capacity() * sizeof(ContactRecord);
   return b;
 }
 

@@ -79,8 +79,7 @@ class Engine {
   PairList list_;
   NeighborBuilder nb_;
   ForceBuffers buf_;
-  std::vector<ContactRecord> records_;
-  std::vector<ContactRecord> compact_;
+  std::vector<ContactRecord> records_;  // touching contacts of the last record step
   EnergyTally tally_;
   double elastic_ = 0.0;
   Vec3 grav_;

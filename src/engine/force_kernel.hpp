@@ -1,166 +1,343 @@
 #pragma once
-// The hot loop: one pass over the pair list evaluating a contact law, instantiated per law
-// type and per "record" flag, so unused parts and unused outputs are compiled away.
+// The hot loop. Each thread owns a contiguous range of grains i (balanced by pair count) and
+// makes two passes over its pairs:
+//   A. touch test of every listed pair -> this step's touching pairs (a compact index, built
+//      without a data-dependent branch); the history of pairs that have just separated is
+//      cleared;
+//   B. the contact law on the touching pairs, a pack of contacts per SIMD instruction (the
+//      law parts are written once for one contact or a pack, see model/lanes.hpp), then each
+//      lane's force and torque added to the thread's buffer in pair order.
+// The buffers are summed in thread order, so results are deterministic for a thread count.
+// Instantiated per law and per Record / Update flags, so unused parts and outputs are compiled
+// away. Nothing allocates once the buffers have grown to the list's size.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "engine/grains.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/snapshot.hpp"
 #include "model/contact_state.hpp"
+#include "model/lanes.hpp"
 
 namespace chute {
 
 struct KernelTally {
   double diss_normal = 0, diss_tangential = 0, diss_sliding = 0, elastic = 0;
-  char pad[32];  // keep per-thread tallies on separate cache lines
+};
+
+// One thread's working arrays (grown, never shrunk; aligned so threads never share a line).
+struct alignas(64) ThreadScratch {
+  std::vector<std::int32_t> pair, gi;  // touching pairs of this step and their grain i
+  std::vector<Vec3> F, T;              // force / torque buffer over grains [lo, hi) (threads > 1)
+  std::vector<ContactRecord> records;  // record steps only
+  std::size_t begin = 0, end = 0;      // grains i of this thread
+  std::size_t lo = 0, hi = 0;          // grains whose forces it touches
+  KernelTally tally;
+
+  std::size_t bytes() const {
+    return (pair.capacity() + gi.capacity()) * 4 + (F.capacity() + T.capacity()) * sizeof(Vec3) +
+           records.capacity() * sizeof(ContactRecord);
+  }
 };
 
 struct ForceBuffers {
-  std::vector<std::vector<Vec3>> f, t;  // one pair of arrays per extra thread
-  std::vector<KernelTally> tally;
+  std::vector<ThreadScratch> th;
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    for (const auto& t : th) b += t.bytes();
+    return b;
+  }
 };
 
-// Evaluates all contacts. Writes g.f / g.t (including gravity), updates the history and the
-// touching/sliding flags in `list` (unless update_history is false: setup evaluations), adds
-// this step's dissipation to `tally`, and when Record fills `records` (one per pair).
-template <class L, bool Record>
-void compute_forces(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav,
-                    double dt, int threads, bool update_history, ForceBuffers& buf,
-                    EnergyTally& tally, double* elastic, std::vector<ContactRecord>* records) {
+namespace detail {
+
+// Splits the grains into `threads` contiguous ranges with about equal numbers of pairs.
+inline void split_by_pairs(const PairList& list, std::size_t n, int threads, ForceBuffers& buf) {
+  const std::int64_t np = static_cast<std::int64_t>(list.size());
+  std::size_t prev = 0;
+  for (int t = 0; t < threads; ++t) {
+    std::size_t e = n;
+    if (t + 1 < threads) {
+      const std::int64_t target = np * (t + 1) / threads;
+      e = static_cast<std::size_t>(std::lower_bound(list.start.begin(), list.start.begin() + n, target) -
+                                   list.start.begin());
+      e = std::max(prev, std::min(e, n));
+    }
+    buf.th[t].begin = prev;
+    buf.th[t].end = e;
+    prev = e;
+  }
+}
+
+}  // namespace detail
+
+// Evaluates all contacts. Writes g.f / g.t (gravity m g included on flowing grains); when
+// Update, advances the history and the touching/sliding flags in `list` and adds this step's
+// dissipation to `tally` (otherwise, as at setup, springs are read as they are and nothing is
+// written back); when Record, fills `records` with every touching contact in pair order.
+template <class L, bool Record, bool Update>
+void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav,
+                         double dt, int threads, ForceBuffers& buf, EnergyTally& tally, double* elastic,
+                         std::vector<ContactRecord>* records) {
   const std::size_t n = g.size();
   constexpr int hs = L::history_size;
-  if (static_cast<int>(buf.f.size()) < threads) {
-    buf.f.resize(threads);
-    buf.t.resize(threads);
-  }
-  buf.tally.assign(threads, KernelTally{});
-  if (Record) records->resize(list.size());
+  if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
+  detail::split_by_pairs(list, n, threads, buf);
   const double lx = box.lx, ly = box.ly;
+  const double dtl = Update ? dt : 0.0;  // setup: springs as they are (LAMMPS: no shear update)
+  const Vec3* X = g.x.data();
+  const Vec3* V = g.v.data();
+  const Vec3* W = g.w.data();
+  const double* R = g.r.data();
+  const double* M = g.m.data();
+  const std::uint8_t* FIX = g.fixed.data();
+  const std::int32_t* START = list.start.data();
+  const std::int32_t* J = list.j.data();
+  const std::int8_t* SX = list.sx.data();
+  const std::int8_t* SY = list.sy.data();
+  double* HIST = list.history.data();
+  std::uint8_t* TOUCH = list.touching.data();
+  std::uint8_t* SLIDE = list.sliding.data();
 
 #pragma omp parallel num_threads(threads)
   {
-    const int tid = omp_get_thread_num();
+    ThreadScratch& S = buf.th[omp_get_thread_num()];
+    const std::size_t i0 = S.begin, i1 = S.end;
+    const std::size_t npairs = static_cast<std::size_t>(START[i1] - START[i0]);
+    if (S.pair.size() < npairs) {
+      S.pair.resize(npairs);
+      S.gi.resize(npairs);
+    }
+    std::int32_t* PAIR = S.pair.data();
+    std::int32_t* GI = S.gi.data();
+
+    // ---- A: which listed pairs touch ----
+    std::size_t nk = 0, lo = i0, hi = i1;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double xi = X[i].x(), yi = X[i].y(), zi = X[i].z(), ri = R[i];
+      const std::int32_t pe = START[i + 1];
+      for (std::int32_t p = START[i]; p < pe; ++p) {
+        const std::int32_t j = J[p];
+        lo = std::min(lo, static_cast<std::size_t>(j));
+        hi = std::max(hi, static_cast<std::size_t>(j) + 1);
+        const double dx = xi - X[j].x() - SX[p] * lx, dy = yi - X[j].y() - SY[p] * ly, dz = zi - X[j].z();
+        const double rs = ri + R[j];
+        const bool t = dx * dx + dy * dy + dz * dz < rs * rs;
+        if constexpr (Update) {
+          // Just separated: the spring is forgotten. (One branch on the combined condition,
+          // which is rarely true; branching on TOUCH alone would be mispredicted.)
+          if (static_cast<bool>(TOUCH[p] & !t)) {
+            TOUCH[p] = 0;
+            SLIDE[p] = 0;
+            for (int k = 0; k < hs; ++k) HIST[static_cast<std::size_t>(p) * hs + k] = 0.0;
+          }
+        }
+        PAIR[nk] = p;
+        GI[nk] = static_cast<std::int32_t>(i);
+        nk += t;
+      }
+    }
+
+    // ---- the force buffer: gravity first (one thread), or zero (summed with gravity later)
     Vec3* F;
     Vec3* T;
+    std::size_t off = 0;
     if (threads == 1) {
       F = g.f.data();
       T = g.t.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        F[i] = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav);
+        T[i] = Vec3::Zero();
+      }
     } else {
-      buf.f[tid].resize(n);
-      buf.t[tid].resize(n);
-      F = buf.f[tid].data();
-      T = buf.t[tid].data();
+      S.lo = lo;
+      S.hi = hi;
+      if (S.F.size() < hi - lo) {
+        S.F.resize(hi - lo);
+        S.T.resize(hi - lo);
+      }
+      F = S.F.data();
+      T = S.T.data();
+      off = lo;
+      for (std::size_t i = 0; i < hi - lo; ++i) F[i] = T[i] = Vec3::Zero();
     }
-    for (std::size_t i = 0; i < n; ++i) F[i] = T[i] = Vec3::Zero();
-#pragma omp barrier
-    KernelTally acc;
-    double hist_scratch[3] = {0, 0, 0};
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = g.x[i], vi = g.v[i], wi = g.w[i];
-      const double ri = g.r[i], mi = g.m[i];
-      const bool fi = g.fixed[i];
-      Vec3 fi_acc = Vec3::Zero(), ti_acc = Vec3::Zero();
-      for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
-        const auto j = list.j[p];
-        const Vec3 del(xi.x() - g.x[j].x() - list.sx[p] * lx, xi.y() - g.x[j].y() - list.sy[p] * ly,
-                       xi.z() - g.x[j].z());
-        const double rsum = ri + g.r[j];
-        const double rsq = del.squaredNorm();
-        if (rsq >= rsum * rsum) {
-          if (list.touching[p] && update_history) {
-            list.touching[p] = 0;
-            list.sliding[p] = 0;
-            if constexpr (hs > 0)
-              for (int k = 0; k < hs; ++k) list.history[p * hs + k] = 0.0;
-          }
-          if constexpr (Record) (*records)[p].i = -1;
-          continue;
+    // Adds one contact's force (on i, opposite on j) and torques, in pair order.
+    auto deposit = [&](std::size_t i, std::size_t j, const Vec3& force, const Vec3& tor) __attribute__((always_inline)) {
+      F[i - off] += force;
+      T[i - off] -= R[i] * tor;
+      F[j - off] -= force;
+      T[j - off] -= R[j] * tor;
+    };
+
+    // ---- B: the law on the touching pairs, a pack of contacts per SIMD instruction ----
+    double dn = 0, dtg = 0, dsl = 0, el = 0;
+    if constexpr (Record) S.records.clear();
+    std::size_t k0 = 0;
+    if constexpr (Update && !Record) {
+      constexpr std::size_t LANES = Pack::size();
+      using V3 = Vec3T<Pack>;
+      Pack an(0.0), at(0.0), as(0.0);
+      for (; k0 + LANES <= nk; k0 += LANES) {
+        std::int32_t pi[LANES], ii[LANES], jj[LANES];
+        for (std::size_t l = 0; l < LANES; ++l) {
+          pi[l] = PAIR[k0 + l];
+          ii[l] = GI[k0 + l];
+          jj[l] = J[pi[l]];
         }
-        const double r = std::sqrt(rsq);
-        ContactGeometry geo;
+        auto gather = [&](auto&& f) __attribute__((always_inline)) { return Pack([&](auto l) { return f(int(l)); }); };
+        auto gather3 = [&](const Vec3* a, const std::int32_t* idx) __attribute__((always_inline)) {
+          return V3(gather([&](int l) { return a[idx[l]].x(); }), gather([&](int l) { return a[idx[l]].y(); }),
+                    gather([&](int l) { return a[idx[l]].z(); }));
+        };
+        const V3 shift(gather([&](int l) { return SX[pi[l]] * lx; }), gather([&](int l) { return SY[pi[l]] * ly; }),
+                       Pack(0.0));
+        const V3 del = gather3(X, ii) - gather3(X, jj) - shift;
+        const Pack ri = gather([&](int l) { return R[ii[l]]; }), rj = gather([&](int l) { return R[jj[l]]; });
+        const Pack r = lane_sqrt(del.squaredNorm());
+        ContactGeometryT<V3> geo;
         geo.n = del / r;
-        geo.overlap = rsum - r;
-        const double mj = g.m[j];
-        geo.meff = fi ? mj : (g.fixed[j] ? mi : mi * mj / (mi + mj));
-        const Vec3 vr = vi - g.v[j];
+        geo.overlap = ri + rj - r;
+        const Pack mi = gather([&](int l) { return M[ii[l]]; }), mj = gather([&](int l) { return M[jj[l]]; });
+        const Pack fi = gather([&](int l) { return double(FIX[ii[l]]); });
+        const Pack fj = gather([&](int l) { return double(FIX[jj[l]]); });
+        const Pack mm = mi * mj / (mi + mj);
+        geo.meff = choose(fi != 0.0, mj, choose(fj != 0.0, mi, mm));
+        const V3 vr = gather3(V, ii) - gather3(V, jj);
         geo.vn = vr.dot(geo.n);
-        const Vec3 wr = ri * wi + g.r[j] * g.w[j];
+        const V3 wr = ri * gather3(W, ii) + rj * gather3(W, jj);
         geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
-        geo.dt = update_history ? dt : 0.0;  // setup: the springs as they are (LAMMPS: no shear update)
-        ContactHistory h;
-        if constexpr (hs > 0) {
-          if (update_history) {
-            h.shear = &list.history[p * hs];
-          } else {
-            for (int k = 0; k < hs; ++k) hist_scratch[k] = list.history[p * hs + k];
-            h.shear = hist_scratch;
-          }
+        geo.dt = dtl;
+        V3 shear = V3::Zero();
+        if constexpr (hs > 0)
+          for (int c = 0; c < 3; ++c) shear[c] = gather([&](int l) { return HIST[std::size_t(pi[l]) * hs + c]; });
+        const ContactResultT<V3> res = law.evaluate(geo, shear);
+        const V3 force = res.fn * geo.n + res.ft;
+        const V3 tor = geo.n.cross(res.ft);
+        an += res.diss_normal;
+        at += res.diss_tangential;
+        as += res.diss_sliding;
+        alignas(64) double fo[3][LANES], to[3][LANES], sh[3][LANES];
+        for (int c = 0; c < 3; ++c) {
+          force[c].copy_to(fo[c], stdx::vector_aligned);
+          tor[c].copy_to(to[c], stdx::vector_aligned);
+          if constexpr (hs > 0) shear[c].copy_to(sh[c], stdx::vector_aligned);
         }
-        const ContactResult res = law.evaluate(geo, h);
-        if (update_history) {
-          list.touching[p] = 1;
-          list.sliding[p] = res.sliding;
-          acc.diss_normal += res.diss_normal;
-          acc.diss_tangential += res.diss_tangential;
-          acc.diss_sliding += res.diss_sliding;
-        }
-        const Vec3 force = res.fn * geo.n + res.ft;
-        const Vec3 tor = geo.n.cross(res.ft);
-        fi_acc += force;
-        ti_acc -= ri * tor;
-        F[j] -= force;
-        T[j] -= g.r[j] * tor;
-        if constexpr (Record) {
-          acc.elastic += res.elastic;
-          ContactRecord& c = (*records)[p];
-          c.i = static_cast<std::int32_t>(i);
-          c.j = j;
-          c.sx = list.sx[p];
-          c.sy = list.sy[p];
-          c.sliding = res.sliding;
-          c.fn = res.fn;
-          c.n = geo.n;
-          c.ft = res.ft;
-          c.overlap = geo.overlap;
-          c.point = xi - (ri - 0.5 * geo.overlap) * geo.n;
-          c.power_sliding = res.diss_sliding / dt;
-          c.power_normal = res.diss_normal / dt;
-          c.power_tangential = res.diss_tangential / dt;
+        for (std::size_t l = 0; l < LANES; ++l) {
+          const std::int32_t p = pi[l];
+          if constexpr (hs > 0)
+            for (int c = 0; c < 3; ++c) HIST[std::size_t(p) * hs + c] = sh[c][l];
+          TOUCH[p] = 1;
+          SLIDE[p] = res.sliding[l];
+          deposit(std::size_t(ii[l]), std::size_t(jj[l]), Vec3(fo[0][l], fo[1][l], fo[2][l]),
+                  Vec3(to[0][l], to[1][l], to[2][l]));
         }
       }
-      F[i] += fi_acc;
-      T[i] += ti_acc;
+      dn = stdx::reduce(an);
+      dtg = stdx::reduce(at);
+      dsl = stdx::reduce(as);
     }
-    buf.tally[tid] = acc;
+    // One contact at a time: the remainder of the packs, setup evaluations and record steps.
+    for (std::size_t k = k0; k < nk; ++k) {
+      const std::int32_t p = PAIR[k];
+      const std::int32_t i = GI[k];
+      const std::int32_t j = J[p];
+      const Vec3 del(X[i].x() - X[j].x() - SX[p] * lx, X[i].y() - X[j].y() - SY[p] * ly, X[i].z() - X[j].z());
+      const double ri = R[i], rj = R[j];
+      const double r = std::sqrt(del.squaredNorm());
+      ContactGeometry geo;
+      geo.n = del / r;
+      geo.overlap = ri + rj - r;
+      const double mi = M[i], mj = M[j];
+      const double mm = mi * mj / (mi + mj);
+      geo.meff = FIX[i] ? mj : (FIX[j] ? mi : mm);
+      const Vec3 vr = V[i] - V[j];
+      geo.vn = vr.dot(geo.n);
+      const Vec3 wr = ri * W[i] + rj * W[j];
+      geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
+      geo.dt = dtl;
+      Vec3 shear = Vec3::Zero();
+      double* hp = HIST + static_cast<std::size_t>(p) * hs;
+      if constexpr (hs > 0) shear = Vec3(hp[0], hp[1], hp[2]);
+      const ContactResult res = law.evaluate(geo, shear);
+      const Vec3 force = res.fn * geo.n + res.ft;
+      const Vec3 tor = geo.n.cross(res.ft);
+      if constexpr (Update) {
+        if constexpr (hs > 0)
+          for (int c = 0; c < 3; ++c) hp[c] = shear[c];
+        TOUCH[p] = 1;
+        SLIDE[p] = res.sliding;
+        dn += res.diss_normal;
+        dtg += res.diss_tangential;
+        dsl += res.diss_sliding;
+      }
+      deposit(std::size_t(i), std::size_t(j), force, tor);
+      if constexpr (Record) {
+        el += res.elastic;
+        ContactRecord c;
+        c.i = i;
+        c.j = j;
+        c.sx = SX[p];
+        c.sy = SY[p];
+        c.sliding = res.sliding;
+        c.fn = res.fn;
+        c.n = geo.n;
+        c.ft = res.ft;
+        c.overlap = geo.overlap;
+        c.point = X[i] - (ri - 0.5 * geo.overlap) * geo.n;
+        c.power_sliding = res.diss_sliding / dt;
+        c.power_normal = res.diss_normal / dt;
+        c.power_tangential = res.diss_tangential / dt;
+        S.records.push_back(c);
+      }
+    }
+    S.tally = KernelTally{dn, dtg, dsl, el};
+
+    // ---- sum the buffers in thread order, with gravity ----
     if (threads > 1) {
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
-        Vec3 fs = buf.f[0][i], ts = buf.t[0][i];
-        for (int k = 1; k < threads; ++k) {
-          fs += buf.f[k][i];
-          ts += buf.t[k][i];
+        Vec3 fs = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav), ts = Vec3::Zero();
+        for (int t = 0; t < threads; ++t) {
+          const ThreadScratch& B = buf.th[t];
+          if (i >= B.lo && i < B.hi) {
+            fs += B.F[i - B.lo];
+            ts += B.T[i - B.lo];
+          }
         }
         g.f[i] = fs;
         g.t[i] = ts;
       }
     }
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (!g.fixed[i]) g.f[i] += g.m[i] * grav;
   }
-  double el = 0;
-  for (int k = 0; k < threads; ++k) {  // fixed order: deterministic for a thread count
-    tally.diss_normal += buf.tally[k].diss_normal;
-    tally.diss_tangential += buf.tally[k].diss_tangential;
-    tally.diss_sliding += buf.tally[k].diss_sliding;
-    el += buf.tally[k].elastic;
+  double e = 0;
+  for (int t = 0; t < threads; ++t) {  // fixed order: deterministic for a thread count
+    tally.diss_normal += buf.th[t].tally.diss_normal;
+    tally.diss_tangential += buf.th[t].tally.diss_tangential;
+    tally.diss_sliding += buf.th[t].tally.diss_sliding;
+    e += buf.th[t].tally.elastic;
   }
-  if (Record && elastic) *elastic = el;
+  if constexpr (Record) {
+    records->clear();
+    for (int t = 0; t < threads; ++t)
+      records->insert(records->end(), buf.th[t].records.begin(), buf.th[t].records.end());
+    if (elastic) *elastic = e;
+  }
+}
+
+// The entry point: update_history false evaluates as at a setup step (nothing written back).
+template <class L, bool Record>
+void compute_forces(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
+                    int threads, bool update_history, ForceBuffers& buf, EnergyTally& tally, double* elastic,
+                    std::vector<ContactRecord>* records) {
+  if (update_history)
+    compute_forces_impl<L, Record, true>(g, box, list, law, grav, dt, threads, buf, tally, elastic, records);
+  else
+    compute_forces_impl<L, Record, false>(g, box, list, law, grav, dt, threads, buf, tally, elastic, records);
 }
 
 }  // namespace chute

@@ -28,51 +28,17 @@ bool NeighborBuilder::needs_rebuild(const Grains& g) const {
   return flag != 0;
 }
 
-namespace {
-// Touching pairs of the old list, keyed by the smaller grain id, to carry history over.
-struct OldContacts {
-  std::vector<std::int32_t> start;      // by id
-  std::vector<std::int32_t> other_id;
-  std::vector<std::uint8_t> sliding;
-  std::vector<double> hist;
-};
-
-OldContacts collect_old(const Grains& g, const PairList& list) {
-  OldContacts oc;
-  const std::size_t n = g.size();
-  oc.start.assign(n + 1, 0);
-  if (list.start.size() != n + 1) return oc;  // first build
-  const int hs = list.history_size;
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto p = list.start[i]; p < list.start[i + 1]; ++p)
-      if (list.touching[p]) ++oc.start[std::min(g.id[i], g.id[list.j[p]]) + 1];
-  for (std::size_t k = 0; k < n; ++k) oc.start[k + 1] += oc.start[k];
-  const auto total = oc.start[n];
-  oc.other_id.resize(total);
-  oc.sliding.resize(total);
-  oc.hist.resize(static_cast<std::size_t>(total) * hs);
-  std::vector<std::int32_t> fill(oc.start.begin(), oc.start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
-      if (!list.touching[p]) continue;
-      const auto a = g.id[i], b = g.id[list.j[p]];
-      const auto lo = std::min(a, b), hi = std::max(a, b);
-      const auto q = fill[lo]++;
-      oc.other_id[q] = hi;
-      oc.sliding[q] = list.sliding[p];
-      // Stored oriented from the lower id to the higher: δ_t of lo relative to hi.
-      const double sign = (a == lo) ? 1.0 : -1.0;
-      for (int k = 0; k < hs; ++k) oc.hist[q * hs + k] = sign * list.history[p * hs + k];
-    }
-  return oc;
-}
-}  // namespace
-
 void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   const std::size_t n = g.size();
   const int hs = list.history_size;
-  // History is keyed by id, so it is collected before positions or order change.
-  OldContacts old = collect_old(g, list);
+  // The old list stays readable (by old index) until the new one carries its history over;
+  // swapping keeps both sets of buffers allocated from one build to the next.
+  const bool have_old = list.start.size() == n + 1 && list.history.size() == list.j.size() * hs;
+  old_.start.swap(list.start);
+  old_.j.swap(list.j);
+  old_.touching.swap(list.touching);
+  old_.sliding.swap(list.sliding);
+  old_.history.swap(list.history);
 
   double rmax = 0.0, zmin = 1e300, zmax = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
@@ -105,7 +71,7 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
     return (static_cast<std::size_t>(cz) * ncy + cy) * ncx + cx;
   };
 
-  // Counting sort of grains by cell.
+  // Counting sort of grains by cell: order_ lists grain indices cell by cell.
   cell_of_.resize(n);
   cell_start_.assign(ncells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -114,26 +80,31 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   }
   for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
   order_.resize(n);
-  {
-    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+  // perm_[new index] = old index (the identity without sorting).
+  perm_.resize(n);
   if (opt_.sort) {
     g.permute(order_);
-    for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::int32_t>(k);
-    for (std::size_t k = 0; k < n; ++k) cell_of_[k] = static_cast<std::int32_t>(cell_index(g.x[k]));
+    for (std::size_t k = 0; k < n; ++k) {
+      perm_[k] = order_[k];
+      order_[k] = static_cast<std::int32_t>(k);
+      cell_of_[k] = static_cast<std::int32_t>(cell_index(g.x[k]));
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) perm_[k] = static_cast<std::int32_t>(k);
   }
-  // order_ now lists grain indices cell by cell.
+  const bool sorted = opt_.sort;
 
-  // Two passes over the stencil (count, then fill), each parallel over i, so the result is
-  // independent of the thread count.
-  list.start.assign(n + 1, 0);
+  // Pairs (i, j > i) within r_i + r_j + skin. Sorted grains lie cell by cell, so cells before
+  // i's own hold only lower indices and are skipped whole. Two passes (count, fill), each
+  // parallel over i, so the list does not depend on the thread count.
   auto visit = [&](std::size_t i, auto&& emit) {
     const auto c = static_cast<std::size_t>(cell_of_[i]);
     const int cx = static_cast<int>(c % ncx), cy = static_cast<int>((c / ncx) % ncy),
               cz = static_cast<int>(c / (static_cast<std::size_t>(ncx) * ncy));
     const Vec3 xi = g.x[i];
-    const double ri = g.r[i];
+    const double ri = g.r[i] + opt_.skin;
     const bool fi = g.fixed[i];
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
@@ -145,18 +116,25 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
           int x = cx + dx, sx = 0;
           if (x < 0) { x += ncx; sx = -1; } else if (x >= ncx) { x -= ncx; sx = 1; }
           const std::size_t cc = (static_cast<std::size_t>(z) * ncy + y) * ncx + x;
-          for (auto q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
+          if (sorted && cc < c) continue;
+          std::int32_t q = cell_start_[cc];
+          const std::int32_t qe = cell_start_[cc + 1];
+          if (sorted && cc == c) q = static_cast<std::int32_t>(i) + 1;
+          const double ox = xi.x() - sx * box.lx, oy = xi.y() - sy * box.ly, oz = xi.z();
+          for (; q < qe; ++q) {
             const auto jj = order_[q];
-            if (static_cast<std::size_t>(jj) <= i) continue;
+            if (!sorted && static_cast<std::size_t>(jj) <= i) continue;
             if (fi && g.fixed[jj]) continue;
-            const Vec3 xj(g.x[jj].x() + sx * box.lx, g.x[jj].y() + sy * box.ly, g.x[jj].z());
-            const double rc = ri + g.r[jj] + opt_.skin;
-            if ((xi - xj).squaredNorm() < rc * rc) emit(jj, sx, sy);
+            const double ddx = ox - g.x[jj].x(), ddy = oy - g.x[jj].y(), ddz = oz - g.x[jj].z();
+            const double rc = ri + g.r[jj];
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) emit(jj, sx, sy);
           }
         }
       }
     }
   };
+  list.start.resize(n + 1);
+  list.start[0] = 0;
 #pragma omp parallel for num_threads(opt_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t cnt = 0;
@@ -178,23 +156,34 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
       list.j[p] = jj;
       list.sx[p] = static_cast<std::int8_t>(sx);
       list.sy[p] = static_cast<std::int8_t>(sy);
-      // Carry over the history of a pair that was touching before the rebuild.
-      const auto a = g.id[i], b = g.id[jj];
-      const auto lo = std::min(a, b), hi = std::max(a, b);
-      for (auto q = old.start.empty() ? 0 : old.start[lo]; !old.start.empty() && q < old.start[lo + 1]; ++q)
-        if (old.other_id[q] == hi) {
-          list.touching[p] = 1;
-          list.sliding[p] = old.sliding[q];
-          // δ_t changes sign with the order of the pair: re-orient from (lo, hi) to (i, j).
-          const double sign = (a == lo) ? 1.0 : -1.0;
-          for (int k = 0; k < hs; ++k) list.history[p * hs + k] = sign * old.hist[q * hs + k];
-          break;
-        }
+      // A pair touching before the rebuild keeps its history: the old list holds it under
+      // the lower old index, oriented from that grain to the other.
+      if (have_old) {
+        const std::int32_t a = perm_[i], b = perm_[jj];
+        const std::int32_t lo = std::min(a, b), hi = std::max(a, b);
+        for (auto q = old_.start[lo]; q < old_.start[lo + 1]; ++q)
+          if (old_.j[q] == hi) {
+            if (old_.touching[q]) {
+              list.touching[p] = 1;
+              list.sliding[p] = old_.sliding[q];
+              const double sign = (a == lo) ? 1.0 : -1.0;
+              for (int k = 0; k < hs; ++k) list.history[p * hs + k] = sign * old_.history[q * hs + k];
+            }
+            break;
+          }
+      }
       ++p;
     });
   }
   x_at_build_ = g.x;
   ++builds_;
+}
+
+std::size_t NeighborBuilder::memory_bytes() const {
+  return x_at_build_.capacity() * sizeof(Vec3) +
+         (cell_of_.capacity() + cell_start_.capacity() + order_.capacity() + perm_.capacity() + fill_.capacity()) * 4 +
+         (old_.start.capacity() + old_.j.capacity()) * 4 + (old_.touching.capacity() + old_.sliding.capacity()) +
+         old_.history.capacity() * sizeof(double);
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> brute_force_pairs(const Grains& g,

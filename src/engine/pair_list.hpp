@@ -43,15 +43,22 @@ class NeighborBuilder {
   std::int64_t builds() const { return builds_; }
   const NeighborOptions& options() const { return opt_; }
   const std::vector<Vec3>& x_at_build() const { return x_at_build_; }
+  std::size_t memory_bytes() const;  // cell grid, order, the previous list
   void restore(std::vector<Vec3> x_at_build, std::int64_t builds) {
     x_at_build_ = std::move(x_at_build);
     builds_ = builds;
   }
 
  private:
+  struct OldList {  // the previous list, read while the new one takes over its history
+    std::vector<std::int32_t> start, j;
+    std::vector<std::uint8_t> touching, sliding;
+    std::vector<double> history;
+  };
   NeighborOptions opt_;
   std::vector<Vec3> x_at_build_;
-  std::vector<std::int32_t> cell_of_, cell_start_, order_, perm_;
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, perm_, fill_;
+  OldList old_;
   std::int64_t builds_ = 0;
 };
 

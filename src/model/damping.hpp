@@ -15,18 +15,21 @@ struct RestitutionDamping {
     const double l = std::log(e_n);
     return -l / std::sqrt(M_PI * M_PI + l * l);
   }
-  double gamma(const ContactGeometry& g) const { return 2.0 * c * std::sqrt(g.meff * k_n); }
+  template <class G>
+  CHUTE_INLINE auto gamma(const G& g) const { return 2.0 * c * lane_sqrt(g.meff * k_n); }
 };
 
 // LAMMPS's gran/hooke form: γ_n = γ̂ m_eff, so e_n varies with the pair's mass.
 struct PerMassDamping {
   double gamma_hat;
-  double gamma(const ContactGeometry& g) const { return gamma_hat * g.meff; }
+  template <class G>
+  CHUTE_INLINE auto gamma(const G& g) const { return gamma_hat * g.meff; }
 };
 
 // No dissipation in the normal direction (energy tests, elastic limits).
 struct NoDamping {
-  double gamma(const ContactGeometry&) const { return 0.0; }
+  template <class G>
+  CHUTE_INLINE double gamma(const G&) const { return 0.0; }
 };
 
 }  // namespace chute

@@ -6,8 +6,10 @@ namespace chute {
 
 struct LinearSpring {
   double k_n;
-  double force(const ContactGeometry& g) const { return k_n * g.overlap; }
-  double energy(const ContactGeometry& g) const { return 0.5 * k_n * g.overlap * g.overlap; }
+  template <class G>
+  CHUTE_INLINE auto force(const G& g) const { return k_n * g.overlap; }
+  template <class G>
+  CHUTE_INLINE auto energy(const G& g) const { return 0.5 * k_n * g.overlap * g.overlap; }
 };
 
 }  // namespace chute

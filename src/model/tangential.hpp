@@ -9,7 +9,8 @@ namespace chute {
 // μ = 0: no tangential force, no history, no Coulomb branch.
 struct Frictionless {
   static constexpr int history_size = 0;
-  void apply(const ContactGeometry&, ContactHistory, double /*fn*/, ContactResult&) const {}
+  template <class G, class V, class T, class R>
+  CHUTE_INLINE void apply(const G&, V& /*shear*/, const T& /*fn*/, R&) const {}
 };
 
 // Linear spring + dashpot on the accumulated tangential displacement δ_t, capped by
@@ -19,35 +20,34 @@ struct CoulombHistory {
   static constexpr int history_size = 3;
   double k_t, gamma_t, mu;  // gamma_t is per unit effective mass, as in LAMMPS
 
-  void apply(const ContactGeometry& g, ContactHistory h, double fn, ContactResult& out) const {
-    Vec3 s(h.shear[0], h.shear[1], h.shear[2]);
+  // Written with selects instead of branches (same arithmetic), so that the contact loop
+  // vectorises: every case computes every expression and keeps the one that applies.
+  template <class G, class V, class T, class R>
+  CHUTE_INLINE void apply(const G& g, V& shear, const T& fn, R& out) const {
+    const V s0 = shear;
     // Rotate the stored displacement into the present tangent plane, keeping its length.
-    const double s2 = s.squaredNorm();
-    if (s2 > 0.0) {
-      s -= s.dot(g.n) * g.n;
-      const double t2 = s.squaredNorm();
-      if (t2 > 0.0) s *= std::sqrt(s2 / t2);
-    }
+    const T s2 = s0.squaredNorm();
+    const V sp = s0 - s0.dot(g.n) * g.n;
+    const T t2 = sp.squaredNorm();
+    V s = sp * choose(t2 > 0.0, lane_sqrt(s2 / t2), T(1.0));  // s2 = 0 implies sp = 0
     s += g.vt * g.dt;
-    const double gt = gamma_t * g.meff;
-    Vec3 ft = -k_t * s - gt * g.vt;
-    const double limit = mu * std::fabs(fn);
-    const double ft2 = ft.squaredNorm();
-    const double e_trial = 0.5 * k_t * s.squaredNorm();
-    if (ft2 > limit * limit) {
-      // Sliding: scale the force onto the Coulomb limit and re-derive the spring from it.
-      out.sliding = true;
-      const double scale = limit / std::sqrt(ft2);
-      ft *= scale;
-      s = (ft + gt * g.vt) * (-1.0 / k_t);
-      out.diss_sliding = e_trial - 0.5 * k_t * s.squaredNorm();
-    }
+    const T gt = gamma_t * g.meff;
+    V ft = -k_t * s - gt * g.vt;
+    const T limit = mu * lane_abs(fn);
+    const T ft2 = ft.squaredNorm();
+    const T e_trial = 0.5 * k_t * s.squaredNorm();
+    // Sliding: scale the force onto the Coulomb limit and re-derive the spring from it.
+    const auto slide = ft2 > limit * limit;
+    ft *= choose(slide, limit / lane_sqrt(ft2), T(1.0));
+    const V s_slid = (ft + gt * g.vt) * (-1.0 / k_t);
+    s = choose3(slide, s_slid, s);
+    const T e_after = 0.5 * k_t * s.squaredNorm();
+    out.sliding = slide;
+    out.diss_sliding = choose(slide, e_trial - e_after, T(0.0));
     out.diss_tangential = gt * g.vt.squaredNorm() * g.dt;
-    out.elastic += 0.5 * k_t * s.squaredNorm();
+    out.elastic += e_after;
     out.ft = ft;
-    h.shear[0] = s.x();
-    h.shear[1] = s.y();
-    h.shear[2] = s.z();
+    shear = s;
   }
 };
 
