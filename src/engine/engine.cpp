@@ -47,6 +47,7 @@ Engine::Engine(EngineState s, Box box, ModelParams model, EngineOptions opt)
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   nb_.restore(std::move(s.x_at_build), s.builds);
+  drift_bound_ = nb_.max_displacement(g_);  // an upper bound that decides exactly as before
   list_.set_history_size(p_.history_size());
   // The saved forces already include the saved angle's gravity: set it without touching them.
   theta_ = s.theta_deg;
@@ -108,36 +109,49 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
   const int T = opt_.threads;
-  const double lim2 = 0.25 * nb_.options().skin * nb_.options().skin;
+  const double half_skin = 0.5 * nb_.options().skin;
   // One pass over the grains between two force evaluations: the second half kick of the last
   // step (except on the first), the first half kick and the drift of the next, gravity's work
-  // (m g · Δx over the drift) and the rebuild test (a grain moved more than skin/2).
+  // (m g · Δx over the drift) and the fastest speed. Grains move at most that speed times dt
+  // per step, so the exact rebuild test (a grain moved more than skin/2 since the last build)
+  // is only needed once the sum of those bounds exceeds skin/2.
   auto kick_drift = [&](bool second_kick_first) {
-    double gw = 0.0;
-    int moved = 0;
-    const bool have_build = nb_.x_at_build().size() == n;
-    const Vec3* x0 = nb_.x_at_build().data();
-#pragma omp parallel for num_threads(T) schedule(static) reduction(+ : gw) reduction(| : moved)
+    // (Arrays are re-read each time: a rebuild re-sorts the grains into new buffers.)
+    Vec3* X = g_.x.data();
+    Vec3* V = g_.v.data();
+    Vec3* W = g_.w.data();
+    const Vec3* F = g_.f.data();
+    const Vec3* TQ = g_.t.data();
+    const double* M = g_.m.data();
+    const double* IM = g_.inv_m.data();
+    const double* II = g_.inv_I.data();
+    const std::uint8_t* FIX = g_.fixed.data();
+    double gw = 0.0, vmax2 = 0.0;
+#pragma omp parallel for num_threads(T) schedule(static) reduction(+ : gw) reduction(max : vmax2)
     for (std::size_t i = 0; i < n; ++i) {
-      if (g_.fixed[i]) continue;
-      const Vec3 dv = half * g_.inv_m[i] * g_.f[i], dw = half * g_.inv_I[i] * g_.t[i];
+      if (FIX[i]) continue;
+      const Vec3 dv = half * IM[i] * F[i], dw = half * II[i] * TQ[i];
       if (second_kick_first) {
-        g_.v[i] += dv;
-        g_.w[i] += dw;
+        V[i] += dv;
+        W[i] += dw;
       }
-      g_.v[i] += dv;
-      g_.w[i] += dw;
-      const Vec3 dx = dt * g_.v[i];
-      g_.x[i] += dx;
-      gw += g_.m[i] * grav_.dot(dx);
-      if (have_build) moved |= (g_.x[i] - x0[i]).squaredNorm() > lim2;
+      V[i] += dv;
+      W[i] += dw;
+      const Vec3 dx = dt * V[i];
+      X[i] += dx;
+      gw += M[i] * grav_.dot(dx);
+      vmax2 = std::max(vmax2, V[i].squaredNorm());
     }
     tally_.gravity_work += gw;
-    return moved != 0 || !have_build;
+    drift_bound_ += std::sqrt(vmax2) * dt;
+    return drift_bound_ > half_skin && nb_.needs_rebuild(g_);
   };
   bool rebuild = kick_drift(false);
   for (std::int64_t s = 0; s < nsteps; ++s) {
-    if (rebuild) nb_.build(g_, box_, list_);
+    if (rebuild) {
+      nb_.build(g_, box_, list_);
+      drift_bound_ = 0.0;
+    }
     const bool rec = record_last && s == nsteps - 1;
     if (rec)
       compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_,

@@ -85,6 +85,7 @@ class Engine {
   Vec3 grav_;
   double theta_ = 0.0;
   double z_base_ = 0.0;
+  double drift_bound_ = 0.0;  // bound on any grain's displacement since the last build
   double time_ = 0.0;
   std::int64_t step_ = 0;
 };

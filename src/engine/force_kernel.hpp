@@ -94,6 +94,7 @@ void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law
   const Vec3* W = g.w.data();
   const double* R = g.r.data();
   const double* M = g.m.data();
+  const double* IM = g.inv_m.data();
   const std::uint8_t* FIX = g.fixed.data();
   const std::int32_t* START = list.start.data();
   const std::int32_t* J = list.j.data();
@@ -182,38 +183,41 @@ void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law
       using V3 = Vec3T<Pack>;
       Pack an(0.0), at(0.0), as(0.0);
       for (; k0 + LANES <= nk; k0 += LANES) {
-        std::int32_t pi[LANES], ii[LANES], jj[LANES];
+        alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], i3[LANES], j3[LANES], p3[LANES];
         for (std::size_t l = 0; l < LANES; ++l) {
           pi[l] = PAIR[k0 + l];
           ii[l] = GI[k0 + l];
           jj[l] = J[pi[l]];
+          i3[l] = 3 * ii[l];
+          j3[l] = 3 * jj[l];
+          p3[l] = hs * pi[l];
         }
-        auto gather = [&](auto&& f) __attribute__((always_inline)) { return Pack([&](auto l) { return f(int(l)); }); };
-        auto gather3 = [&](const Vec3* a, const std::int32_t* idx) __attribute__((always_inline)) {
-          return V3(gather([&](int l) { return a[idx[l]].x(); }), gather([&](int l) { return a[idx[l]].y(); }),
-                    gather([&](int l) { return a[idx[l]].z(); }));
+        auto gather3 = [&](const Vec3* a, const std::int32_t* idx3) __attribute__((always_inline)) {
+          const double* b = a->data();
+          return V3(gather(b, idx3), gather(b + 1, idx3), gather(b + 2, idx3));
         };
-        const V3 shift(gather([&](int l) { return SX[pi[l]] * lx; }), gather([&](int l) { return SY[pi[l]] * ly; }),
-                       Pack(0.0));
-        const V3 del = gather3(X, ii) - gather3(X, jj) - shift;
-        const Pack ri = gather([&](int l) { return R[ii[l]]; }), rj = gather([&](int l) { return R[jj[l]]; });
+        const Pack shx([&](auto l) { return SX[pi[l]] * lx; });
+        const Pack shy([&](auto l) { return SY[pi[l]] * ly; });
+        const V3 shift{shx, shy, Pack(0.0)};
+        const V3 del = gather3(X, i3) - gather3(X, j3) - shift;
+        const Pack ri = gather(R, ii), rj = gather(R, jj);
         const Pack r = lane_sqrt(del.squaredNorm());
         ContactGeometryT<V3> geo;
         geo.n = del / r;
         geo.overlap = ri + rj - r;
-        const Pack mi = gather([&](int l) { return M[ii[l]]; }), mj = gather([&](int l) { return M[jj[l]]; });
-        const Pack fi = gather([&](int l) { return double(FIX[ii[l]]); });
-        const Pack fj = gather([&](int l) { return double(FIX[jj[l]]); });
+        const Pack mi = gather(M, ii), mj = gather(M, jj);
+        // Fixed grains are those with 1/m = 0.
+        const Pack fi = gather(IM, ii), fj = gather(IM, jj);
         const Pack mm = mi * mj / (mi + mj);
-        geo.meff = choose(fi != 0.0, mj, choose(fj != 0.0, mi, mm));
-        const V3 vr = gather3(V, ii) - gather3(V, jj);
+        geo.meff = choose(fi == 0.0, mj, choose(fj == 0.0, mi, mm));
+        const V3 vr = gather3(V, i3) - gather3(V, j3);
         geo.vn = vr.dot(geo.n);
-        const V3 wr = ri * gather3(W, ii) + rj * gather3(W, jj);
+        const V3 wr = ri * gather3(W, i3) + rj * gather3(W, j3);
         geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
         geo.dt = dtl;
         V3 shear = V3::Zero();
         if constexpr (hs > 0)
-          for (int c = 0; c < 3; ++c) shear[c] = gather([&](int l) { return HIST[std::size_t(pi[l]) * hs + c]; });
+          for (int c = 0; c < 3; ++c) shear[c] = gather(HIST + c, p3);
         const ContactResultT<V3> res = law.evaluate(geo, shear);
         const V3 force = res.fn * geo.n + res.ft;
         const V3 tor = geo.n.cross(res.ft);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <omp.h>
+
 namespace chute {
 
 void PairList::set_history_size(int hs) {
@@ -15,6 +17,14 @@ void PairList::set_history_size(int hs) {
     for (int k = 0; k < keep; ++k) h[p * hs + k] = history[p * history_size + k];
   history.swap(h);
   history_size = hs;
+}
+
+double NeighborBuilder::max_displacement(const Grains& g) const {
+  if (x_at_build_.size() != g.size()) return 1e300;
+  double m2 = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (!g.fixed[i]) m2 = std::max(m2, (g.x[i] - x_at_build_[i]).squaredNorm());
+  return std::sqrt(m2);
 }
 
 bool NeighborBuilder::needs_rebuild(const Grains& g) const {
@@ -31,15 +41,6 @@ bool NeighborBuilder::needs_rebuild(const Grains& g) const {
 void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   const std::size_t n = g.size();
   const int hs = list.history_size;
-  // The old list stays readable (by old index) until the new one carries its history over;
-  // swapping keeps both sets of buffers allocated from one build to the next.
-  const bool have_old = list.start.size() == n + 1 && list.history.size() == list.j.size() * hs;
-  old_.start.swap(list.start);
-  old_.j.swap(list.j);
-  old_.touching.swap(list.touching);
-  old_.sliding.swap(list.sliding);
-  old_.history.swap(list.history);
-
   double rmax = 0.0, zmin = 1e300, zmax = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
     g.image_x[i] += Box::wrap(g.x[i].x(), box.lx);
@@ -62,6 +63,16 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   if (ncells_d > 64.0 * double(n) + 1e6)
     throw std::runtime_error("grains spread over " + std::to_string(zmax - zmin) +
                              " d in z: a grain has escaped far from the flow");
+
+  // The old list stays readable (by old index) until the new one has taken over its history;
+  // swapping keeps both sets of buffers allocated from one build to the next.
+  const bool have_old = list.start.size() == n + 1 && list.history.size() == list.j.size() * hs;
+  old_.start.swap(list.start);
+  old_.j.swap(list.j);
+  old_.touching.swap(list.touching);
+  old_.sliding.swap(list.sliding);
+  old_.history.swap(list.history);
+
   const double csx = box.lx / ncx, csy = box.ly / ncy;
   const std::size_t ncells = static_cast<std::size_t>(ncells_d);
   auto cell_index = [&](const Vec3& p) {
@@ -82,64 +93,99 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   order_.resize(n);
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::int32_t>(i);
-  // perm_[new index] = old index (the identity without sorting).
+  // perm_[new index] = old index, inv_[old index] = new index (identities without sorting).
   perm_.resize(n);
-  if (opt_.sort) {
+  inv_.resize(n);
+  const bool sorted = opt_.sort;
+  if (sorted) {
     g.permute(order_);
     for (std::size_t k = 0; k < n; ++k) {
       perm_[k] = order_[k];
+      inv_[order_[k]] = static_cast<std::int32_t>(k);
       order_[k] = static_cast<std::int32_t>(k);
       cell_of_[k] = static_cast<std::int32_t>(cell_index(g.x[k]));
     }
   } else {
-    for (std::size_t k = 0; k < n; ++k) perm_[k] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n; ++k) perm_[k] = inv_[k] = static_cast<std::int32_t>(k);
   }
-  const bool sorted = opt_.sort;
 
-  // Pairs (i, j > i) within r_i + r_j + skin. Sorted grains lie cell by cell, so cells before
-  // i's own hold only lower indices and are skipped whole. Two passes (count, fill), each
-  // parallel over i, so the list does not depend on the thread count.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const auto c = static_cast<std::size_t>(cell_of_[i]);
-    const int cx = static_cast<int>(c % ncx), cy = static_cast<int>((c / ncx) % ncy),
-              cz = static_cast<int>(c / (static_cast<std::size_t>(ncx) * ncy));
-    const Vec3 xi = g.x[i];
-    const double ri = g.r[i] + opt_.skin;
-    const bool fi = g.fixed[i];
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= ncz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = cy + dy, sy = 0;
-        if (y < 0) { y += ncy; sy = -1; } else if (y >= ncy) { y -= ncy; sy = 1; }
-        for (int dx = -1; dx <= 1; ++dx) {
-          int x = cx + dx, sx = 0;
-          if (x < 0) { x += ncx; sx = -1; } else if (x >= ncx) { x -= ncx; sx = 1; }
-          const std::size_t cc = (static_cast<std::size_t>(z) * ncy + y) * ncx + x;
-          if (sorted && cc < c) continue;
-          std::int32_t q = cell_start_[cc];
-          const std::int32_t qe = cell_start_[cc + 1];
-          if (sorted && cc == c) q = static_cast<std::int32_t>(i) + 1;
-          const double ox = xi.x() - sx * box.lx, oy = xi.y() - sy * box.ly, oz = xi.z();
-          for (; q < qe; ++q) {
-            const auto jj = order_[q];
-            if (!sorted && static_cast<std::size_t>(jj) <= i) continue;
-            if (fi && g.fixed[jj]) continue;
-            const double ddx = ox - g.x[jj].x(), ddy = oy - g.x[jj].y(), ddz = oz - g.x[jj].z();
-            const double rc = ri + g.r[jj];
-            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc) emit(jj, sx, sy);
+  // Pairs (i, j > i) within r_i + r_j + skin, found in one pass. The stencil is walked row by
+  // row (three cells along x; contiguous in memory once sorted), and rows or cells holding only
+  // lower indices are skipped whole. Candidates are kept without a data-dependent branch.
+  // Each thread fills its own buffer for a contiguous range of i; the buffers are then joined
+  // in order, so the list does not depend on the thread count.
+  const int T = std::max(1, opt_.threads);
+  if (static_cast<int>(tbuf_.size()) < T) tbuf_.resize(T);
+  const Vec3* X = g.x.data();
+  const double* R = g.r.data();
+  const std::uint8_t* FIX = g.fixed.data();
+  const std::int32_t* CS = cell_start_.data();
+  const std::int32_t* ORD = order_.data();
+  list.start.resize(n + 1);
+  list.start[0] = 0;
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t b = n * t / T, e = n * (t + 1) / T;
+    Candidates& B = tbuf_[t];
+    std::size_t m = 0;
+    auto scan = [&](std::size_t i, std::int32_t q, std::int32_t qe, int sx, int sy) {
+      if (q >= qe) return;
+      if (B.j.size() < m + static_cast<std::size_t>(qe - q)) {
+        const std::size_t want = std::max<std::size_t>(2 * B.j.size(), m + (qe - q) + 1024);
+        B.j.resize(want);
+        B.sx.resize(want);
+        B.sy.resize(want);
+      }
+      const double ox = X[i].x() - sx * box.lx, oy = X[i].y() - sy * box.ly, oz = X[i].z();
+      const double ri = R[i] + opt_.skin;
+      const bool fi = FIX[i];
+      for (; q < qe; ++q) {
+        const std::int32_t jj = sorted ? q : ORD[q];
+        const double dx = ox - X[jj].x(), dy = oy - X[jj].y(), dz = oz - X[jj].z();
+        const double rc = ri + R[jj];
+        const bool ok = (dx * dx + dy * dy + dz * dz < rc * rc) & !(fi & (FIX[jj] != 0)) &
+                        (sorted || static_cast<std::size_t>(jj) > i);
+        B.j[m] = jj;
+        B.sx[m] = static_cast<std::int8_t>(sx);
+        B.sy[m] = static_cast<std::int8_t>(sy);
+        m += ok;
+      }
+    };
+    for (std::size_t i = b; i < e; ++i) {
+      const std::size_t m0 = m;
+      const auto c = static_cast<std::size_t>(cell_of_[i]);
+      const int cx = static_cast<int>(c % ncx), cy = static_cast<int>((c / ncx) % ncy),
+                cz = static_cast<int>(c / (static_cast<std::size_t>(ncx) * ncy));
+      const std::size_t own_row = c - cx;
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= ncz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          int y = cy + dy, sy = 0;
+          if (y < 0) { y += ncy; sy = -1; } else if (y >= ncy) { y -= ncy; sy = 1; }
+          const std::size_t row = (static_cast<std::size_t>(z) * ncy + y) * ncx;
+          if (sorted && row < own_row) continue;  // the whole row holds lower indices
+          const bool own = row == own_row;
+          // x - 1 (wrapped to the end of the row when cx = 0)
+          if (cx > 0) {
+            if (!(sorted && own)) scan(i, CS[row + cx - 1], CS[row + cx], 0, sy);
+          } else {
+            scan(i, CS[row + ncx - 1], CS[row + ncx], -1, sy);
+          }
+          // x itself (after i in i's own cell when sorted)
+          scan(i, (sorted && own) ? static_cast<std::int32_t>(i) + 1 : CS[row + cx], CS[row + cx + 1], 0, sy);
+          // x + 1 (wrapped to the start of the row when cx = ncx - 1)
+          if (cx + 1 < ncx) {
+            scan(i, CS[row + cx + 1], CS[row + cx + 2], 0, sy);
+          } else if (!(sorted && own)) {
+            scan(i, CS[row], CS[row + 1], 1, sy);
           }
         }
       }
+      list.start[i + 1] = static_cast<std::int32_t>(m - m0);
     }
-  };
-  list.start.resize(n + 1);
-  list.start[0] = 0;
-#pragma omp parallel for num_threads(opt_.threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int32_t cnt = 0;
-    visit(i, [&](std::int32_t, int, int) { ++cnt; });
-    list.start[i + 1] = cnt;
+    B.count = m;
   }
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
   const std::size_t np = list.start[n];
@@ -149,31 +195,35 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   list.touching.assign(np, 0);
   list.sliding.assign(np, 0);
   list.history.assign(np * hs, 0.0);
-#pragma omp parallel for num_threads(opt_.threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    auto p = list.start[i];
-    visit(i, [&](std::int32_t jj, int sx, int sy) {
-      list.j[p] = jj;
-      list.sx[p] = static_cast<std::int8_t>(sx);
-      list.sy[p] = static_cast<std::int8_t>(sy);
-      // A pair touching before the rebuild keeps its history: the old list holds it under
-      // the lower old index, oriented from that grain to the other.
-      if (have_old) {
-        const std::int32_t a = perm_[i], b = perm_[jj];
-        const std::int32_t lo = std::min(a, b), hi = std::max(a, b);
-        for (auto q = old_.start[lo]; q < old_.start[lo + 1]; ++q)
-          if (old_.j[q] == hi) {
-            if (old_.touching[q]) {
-              list.touching[p] = 1;
-              list.sliding[p] = old_.sliding[q];
-              const double sign = (a == lo) ? 1.0 : -1.0;
-              for (int k = 0; k < hs; ++k) list.history[p * hs + k] = sign * old_.history[q * hs + k];
-            }
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t at = list.start[n * t / T];
+    const Candidates& B = tbuf_[t];
+    std::copy(B.j.begin(), B.j.begin() + B.count, list.j.begin() + at);
+    std::copy(B.sx.begin(), B.sx.begin() + B.count, list.sx.begin() + at);
+    std::copy(B.sy.begin(), B.sy.begin() + B.count, list.sy.begin() + at);
+  }
+  // Pairs touching before the rebuild keep their history. The old list holds each pair under
+  // its lower old index, oriented from that grain to the other; the new list under the lower
+  // new index. Each old touching pair is looked up once (a short row search).
+  if (have_old) {
+    const std::size_t nold = old_.start.size() - 1;
+#pragma omp parallel for num_threads(T) schedule(static)
+    for (std::size_t a = 0; a < nold; ++a)
+      for (auto q = old_.start[a]; q < old_.start[a + 1]; ++q) {
+        if (!old_.touching[q]) continue;
+        const std::int32_t na = inv_[a], nb = inv_[old_.j[q]];
+        const std::int32_t lo = std::min(na, nb), hi = std::max(na, nb);
+        for (auto p = list.start[lo]; p < list.start[lo + 1]; ++p)
+          if (list.j[p] == hi) {
+            list.touching[p] = 1;
+            list.sliding[p] = old_.sliding[q];
+            const double sign = (na == lo) ? 1.0 : -1.0;
+            for (int k = 0; k < hs; ++k) list.history[p * hs + k] = sign * old_.history[q * hs + k];
             break;
           }
       }
-      ++p;
-    });
   }
   x_at_build_ = g.x;
   ++builds_;
@@ -182,8 +232,12 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
 std::size_t NeighborBuilder::memory_bytes() const {
   return x_at_build_.capacity() * sizeof(Vec3) +
          (cell_of_.capacity() + cell_start_.capacity() + order_.capacity() + perm_.capacity() + fill_.capacity()) * 4 +
-         (old_.start.capacity() + old_.j.capacity()) * 4 + (old_.touching.capacity() + old_.sliding.capacity()) +
-         old_.history.capacity() * sizeof(double);
+         inv_.capacity() * 4 + (old_.start.capacity() + old_.j.capacity()) * 4 + (old_.touching.capacity() + old_.sliding.capacity()) +
+         old_.history.capacity() * sizeof(double) + [&] {
+           std::size_t b = 0;
+           for (const auto& t : tbuf_) b += t.j.capacity() * 6;
+           return b;
+         }();
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> brute_force_pairs(const Grains& g,

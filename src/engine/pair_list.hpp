@@ -40,6 +40,7 @@ class NeighborBuilder {
   void build(Grains& g, const Box& box, PairList& list);
   // True when some grain has moved more than skin/2 since the last build.
   bool needs_rebuild(const Grains& g) const;
+  double max_displacement(const Grains& g) const;  // of a flowing grain since the last build
   std::int64_t builds() const { return builds_; }
   const NeighborOptions& options() const { return opt_; }
   const std::vector<Vec3>& x_at_build() const { return x_at_build_; }
@@ -55,10 +56,16 @@ class NeighborBuilder {
     std::vector<std::uint8_t> touching, sliding;
     std::vector<double> history;
   };
+  struct Candidates {  // one thread's pairs of a build, before they are joined
+    std::vector<std::int32_t> j;
+    std::vector<std::int8_t> sx, sy;
+    std::size_t count = 0;
+  };
   NeighborOptions opt_;
   std::vector<Vec3> x_at_build_;
-  std::vector<std::int32_t> cell_of_, cell_start_, order_, perm_, fill_;
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, perm_, inv_, fill_;
   OldList old_;
+  std::vector<Candidates> tbuf_;
   std::int64_t builds_ = 0;
 };
 

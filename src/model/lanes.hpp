@@ -4,6 +4,10 @@
 // lane). Branches are written as choose(condition, if_true, if_false), which is a plain ?:
 // for double and a lane-wise blend for packs; both evaluate the same arithmetic.
 #include <experimental/simd>
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+#include <cstdint>
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -38,5 +42,18 @@ CHUTE_INLINE double lane_sqrt(double x) { return std::sqrt(x); }
 CHUTE_INLINE Pack lane_sqrt(const Pack& x) { return stdx::sqrt(x); }
 CHUTE_INLINE double lane_abs(double x) { return std::fabs(x); }
 CHUTE_INLINE Pack lane_abs(const Pack& x) { return stdx::abs(x); }
+
+// The pack base[idx[0]], ..., base[idx[W-1]] (idx: offsets in doubles): one hardware gather
+// where the target has it, lane by lane otherwise.
+template <class P = Pack>
+CHUTE_INLINE P gather(const double* base, const std::int32_t* idx) {
+#if defined(__AVX512F__)
+  if constexpr (P::size() == 8) return P(_mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8));
+#endif
+#if defined(__AVX2__)
+  if constexpr (P::size() == 4) return P(_mm256_i32gather_pd(base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), 8));
+#endif
+  return P([&](auto l) { return base[idx[l]]; });
+}
 
 }  // namespace chute
