@@ -179,13 +179,15 @@ Peer find_peer(const std::string& code, bool install, const LogFn& log) {
 
 TimedRun run_peer(const Peer& p, const std::string& input_file, const BenchPhysics& ph, const std::string& data,
                   std::int64_t steps, std::int64_t thermo, int procs, const std::string& work_dir,
-                  const std::string& tag, double timeout_s) {
+                  const std::string& tag, double timeout_s, const std::string& mpi_args) {
   TimedRun r;
   r.log_file = (fs::path(work_dir) / (tag + ".log")).string();
   std::vector<std::string> argv;
   if (procs > 1) {
     argv = {"mpirun", "-np", std::to_string(procs)};
     if (::geteuid() == 0) argv.push_back("--allow-run-as-root");
+    std::istringstream is(mpi_args);
+    for (std::string w; is >> w;) argv.push_back(w);
   }
   const std::vector<std::pair<std::string, std::string>> vars = {
       {"data", data},         {"kn", fmt17(ph.k_n)},       {"kt", fmt17(ph.k_t)},
@@ -213,7 +215,8 @@ TimedRun run_peer(const Peer& p, const std::string& input_file, const BenchPhysi
 }
 
 TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::int64_t ke_every, int threads,
-                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s) {
+                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s,
+                      const std::string& omp_wait_policy) {
   TimedRun r;
   r.log_file = (fs::path(work_dir) / (tag + ".log")).string();
   const std::string json = (fs::path(work_dir) / (tag + ".json")).string();
@@ -224,7 +227,9 @@ TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::in
                                    "--ke-every", std::to_string(ke_every), "--threads", std::to_string(threads),
                                    "--json", json};
   if (observers) argv.push_back("--observers");
-  const ProcResult pr = run_process(argv, r.log_file, timeout_s, {"OMP_PROC_BIND=false"});
+  std::vector<std::string> env = {"OMP_PROC_BIND=false"};
+  if (!omp_wait_policy.empty()) env.push_back("OMP_WAIT_POLICY=" + omp_wait_policy);
+  const ProcResult pr = run_process(argv, r.log_file, timeout_s, env);
   r.peak_rss_kb = pr.max_rss_kb;
   if (pr.timed_out) r.error = "timed out after " + std::to_string(int(timeout_s)) + " s";
   else if (pr.exit_code != 0) r.error = "exit code " + std::to_string(pr.exit_code) + ": " + tail(slurp(r.log_file), 3);

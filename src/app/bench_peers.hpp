@@ -53,10 +53,12 @@ struct TimedRun {
 // Runs LAMMPS or LIGGGHTS (procs MPI processes; 1 = no mpirun) on the data file.
 TimedRun run_peer(const Peer& p, const std::string& input_file, const BenchPhysics& phys,
                   const std::string& data_file, std::int64_t steps, std::int64_t thermo, int procs,
-                  const std::string& work_dir, const std::string& tag, double timeout_s);
+                  const std::string& work_dir, const std::string& tag, double timeout_s,
+                  const std::string& mpi_args = "");
 
 // Runs ChuteLab's worker (`chutelab bench-worker`) on a scene file.
 TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::int64_t ke_every, int threads,
-                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s);
+                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s,
+                      const std::string& omp_wait_policy = "");
 
 }  // namespace chute

@@ -40,6 +40,11 @@ struct BenchArgs {
   bool no_install = false;
   bool observers = true;
   double timeout_s = 600;
+  // On a shared machine a waiting thread (or MPI rank) must not spin while its partner waits
+  // for a core; these were the fastest settings for each code there (docs/performance.md).
+  std::string omp_wait_policy = "passive";
+  std::string mpi_args = "--bind-to none --mca mpi_yield_when_idle 1";
+  std::int64_t ke_check_steps = 1000;  // chaos amplifies round-off beyond this
 };
 
 struct Machine {
@@ -78,11 +83,12 @@ std::string now_iso() {
 }
 
 // Largest relative difference of two kinetic-energy traces at their common steps.
-json ke_compare(const TimedRun& a, const TimedRun& ref) {
+json ke_compare(const TimedRun& a, const TimedRun& ref, std::int64_t up_to) {
   std::map<std::int64_t, double> r(ref.ke.begin(), ref.ke.end());
   double worst = 0, last = 0;
   std::int64_t last_step = -1, n = 0;
   for (auto [s, k] : a.ke) {
+    if (s > up_to) break;
     const auto it = r.find(s);
     if (it == r.end()) continue;
     const double rel = std::fabs(k - it->second) / std::max(1e-300, std::fabs(it->second));
@@ -150,7 +156,7 @@ int bench(const BenchArgs& a) {
   std::map<std::string, BenchPhysics> phys;
   std::map<std::string, std::int64_t> steps;
   for (const auto& w : ws) {
-    data[w.name] = prepare_workload_state(w, all, cache, max_threads, log);
+    data[w.name] = prepare_workload_state(w, all, cache, 1, log);  // 1 thread: robust on a busy machine
     phys[w.name] = bench_physics(w, data[w.name]);
     if (a.peer_skin > 0) phys[w.name].skin = a.peer_skin;
     steps[w.name] = std::max<std::int64_t>(
@@ -175,10 +181,11 @@ int bench(const BenchArgs& a) {
           const std::string tag = w.name + "-" + c + "-" + std::to_string(t) + "-r" + std::to_string(rep + 1);
           TimedRun r;
           if (c == "chutelab" || c == obs_code)
-            r = run_chutelab(scene_file[w.name], steps[w.name], w.ke_every, t, c == obs_code, work, tag, a.timeout_s);
+            r = run_chutelab(scene_file[w.name], steps[w.name], w.ke_every, t, c == obs_code, work, tag, a.timeout_s,
+                             a.omp_wait_policy);
           else
             r = run_peer(peers[c], bdir + "/" + c + ".in", phys[w.name], data[w.name], steps[w.name], w.ke_every, t,
-                         work, tag, a.timeout_s);
+                         work, tag, a.timeout_s, a.mpi_args);
           char line[300];
           if (r.ok)
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s",
@@ -203,6 +210,8 @@ int bench(const BenchArgs& a) {
   out["skipped"] = skipped;
   out["note"] = "particle-steps count every grain, frozen base included (as LAMMPS counts atoms); "
                 "medians over repeats; ratio_to_lammps compares the same number of threads/processes";
+  out["settings"] = {{"omp_wait_policy", a.omp_wait_policy}, {"mpi_args", a.mpi_args},
+                     {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale}};
   std::printf("\n%-17s %-18s %4s %14s %10s %9s %8s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
               "spread", "vs LAMMPS", "RSS MB");
   for (const auto& w : ws) {
@@ -283,7 +292,7 @@ int bench(const BenchArgs& a) {
     if (const TimedRun* ref = first_ok("lammps", t0)) {
       for (const auto& c : {std::string("chutelab"), std::string("liggghts")})
         if (const TimedRun* r = first_ok(c, t0)) {
-          const json k = ke_compare(*r, *ref);
+          const json k = ke_compare(*r, *ref, a.ke_check_steps);
           jw["ke_check"][c + "_vs_lammps"] = k;
           std::printf("%-17s KE check %s vs LAMMPS: max relative difference %.3g over %lld steps\n", w.name.c_str(),
                       c.c_str(), k["max_rel_diff"].get<double>(), static_cast<long long>(k["last_step"].get<std::int64_t>()));
@@ -291,7 +300,7 @@ int bench(const BenchArgs& a) {
     }
     if (const TimedRun* r1 = first_ok("chutelab", t0))
       if (const TimedRun* r2 = first_ok("chutelab", max_threads); r2 && max_threads != t0)
-        jw["ke_check"]["chutelab_threads"] = ke_compare(*r2, *r1);
+        jw["ke_check"]["chutelab_threads"] = ke_compare(*r2, *r1, a.ke_check_steps);
     out["workloads"][w.name] = jw;
   }
   out["total_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -335,6 +344,9 @@ void add_bench_commands(CLI::App& app) {
   b->add_option("--work-dir", a->work_dir, "Where run logs go (default /tmp/chutelab-bench)");
   b->add_option("--timeout", a->timeout_s, "Longest single run, seconds")->check(CLI::Range(1.0, 1e5));
   b->add_flag("--no-install", a->no_install, "Do not apt-get install missing peers (skip them)");
+  b->add_option("--omp-wait-policy", a->omp_wait_policy, "OMP_WAIT_POLICY of ChuteLab's runs (passive, active, or \"\" for the default)");
+  b->add_option("--mpi-args", a->mpi_args, "Extra mpirun arguments for the peers' multi-process runs");
+  b->add_option("--ke-check-steps", a->ke_check_steps, "Steps over which kinetic energies are compared")->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 40));
   b->add_flag("!--no-observers", a->observers, "Skip measuring the default observers' cost");
   b->callback([a] { std::exit(bench(*a)); });
 

@@ -104,19 +104,25 @@ void Engine::evaluate_setup() {
   });
 }
 
+// Velocity Verlet. Between two force evaluations one pass over the grains does the second
+// half kick of the last step, the first half kick and the drift of the next, gravity's work
+// (m g · Δx over the drift) and the fastest speed. Grains move at most that speed times dt per
+// step, so the exact rebuild test (some grain moved more than skin/2 since the last build) is
+// only needed once the sum of those bounds exceeds skin/2. Steps between two rebuilds run in
+// one parallel region with two barriers per step; results do not depend on how steps are
+// split into calls.
 template <class L>
 void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
   const int T = opt_.threads;
   const double half_skin = 0.5 * nb_.options().skin;
-  // One pass over the grains between two force evaluations: the second half kick of the last
-  // step (except on the first), the first half kick and the drift of the next, gravity's work
-  // (m g · Δx over the drift) and the fastest speed. Grains move at most that speed times dt
-  // per step, so the exact rebuild test (a grain moved more than skin/2 since the last build)
-  // is only needed once the sum of those bounds exceeds skin/2.
-  auto kick_drift = [&](bool second_kick_first) {
-    // (Arrays are re-read each time: a rebuild re-sorts the grains into new buffers.)
+  const double lim2 = half_skin * half_skin;
+  if (static_cast<int>(slots_.size()) < T) slots_.resize(T);
+
+  // Grains [b, e): 0 = first half kick + drift, 1 = second + first half kick + drift,
+  // 2 = second half kick only; `sum` first gathers the thread buffers (several threads).
+  auto update = [&](std::size_t b, std::size_t e, int mode, bool sum, StepSlot& sl) {
     Vec3* X = g_.x.data();
     Vec3* V = g_.v.data();
     Vec3* W = g_.w.data();
@@ -127,14 +133,15 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     const double* II = g_.inv_I.data();
     const std::uint8_t* FIX = g_.fixed.data();
     double gw = 0.0, vmax2 = 0.0;
-#pragma omp parallel for num_threads(T) schedule(static) reduction(+ : gw) reduction(max : vmax2)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (sum) force_sum(g_, grav_, T, buf_, i);
       if (FIX[i]) continue;
       const Vec3 dv = half * IM[i] * F[i], dw = half * II[i] * TQ[i];
-      if (second_kick_first) {
+      if (mode >= 1) {
         V[i] += dv;
         W[i] += dw;
       }
+      if (mode == 2) continue;
       V[i] += dv;
       W[i] += dw;
       const Vec3 dx = dt * V[i];
@@ -142,33 +149,107 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       gw += M[i] * grav_.dot(dx);
       vmax2 = std::max(vmax2, V[i].squaredNorm());
     }
-    tally_.gravity_work += gw;
-    drift_bound_ += std::sqrt(vmax2) * dt;
-    return drift_bound_ > half_skin && nb_.needs_rebuild(g_);
+    sl.gw = gw;
+    sl.vmax2 = vmax2;
   };
-  bool rebuild = kick_drift(false);
-  for (std::int64_t s = 0; s < nsteps; ++s) {
+  auto moved = [&](std::size_t b, std::size_t e) {
+    const Vec3* x0 = nb_.x_at_build().data();
+    if (nb_.x_at_build().size() != n) return true;
+    bool m = false;
+    for (std::size_t i = b; i < e; ++i) m |= !g_.fixed[i] && (g_.x[i] - x0[i]).squaredNorm() > lim2;
+    return m;
+  };
+  // After a drift: gravity's work (threads in order) and the rebuild decision, the same in
+  // every thread. `bound` is that thread's copy of drift_bound_.
+  auto after_drift = [&](double& bound) {
+    double vmax2 = 0.0;
+    for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, slots_[t].vmax2);
+    bound += std::sqrt(vmax2) * dt;
+    return bound > half_skin;
+  };
+  auto add_gravity_work = [&] {
+    for (int t = 0; t < T; ++t) tally_.gravity_work += slots_[t].gw;
+  };
+  auto whole = [&](int mode) {  // one update of every grain, with the rebuild decision
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      update(n * t / T, n * (t + 1) / T, mode, false, slots_[t]);
+      slots_[t].moved = mode != 2 && moved(n * t / T, n * (t + 1) / T);
+    }
+    if (mode == 2) return false;
+    add_gravity_work();
+    bool any = false;
+    for (int t = 0; t < T; ++t) any |= slots_[t].moved != 0;
+    return after_drift(drift_bound_) && any;
+  };
+
+  bool rebuild = whole(0);
+  std::int64_t s = 0;
+  while (s < nsteps) {
     if (rebuild) {
       nb_.build(g_, box_, list_);
       drift_bound_ = 0.0;
     }
-    const bool rec = record_last && s == nsteps - 1;
-    if (rec)
-      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_,
-                              &records_);  // touching contacts only, in pair order
-    else
-      compute_forces<L, false>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, nullptr,
-                               nullptr);
-    ++step_;
-    time_ += dt;
-    if (s + 1 < nsteps) rebuild = kick_drift(true);
-  }
-  // The last step's second half kick: velocities are in step with positions between calls.
-#pragma omp parallel for num_threads(T) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (g_.fixed[i]) continue;
-    g_.v[i] += half * g_.inv_m[i] * g_.f[i];
-    g_.w[i] += half * g_.inv_I[i] * g_.t[i];
+    force_prepare(g_, list_, T, buf_);
+    if (record_last && s == nsteps - 1) {  // a record step: plain evaluation with records
+      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_, &records_);
+      ++step_;
+      time_ += dt;
+      ++s;
+      whole(2);
+      break;
+    }
+    const std::int64_t stop_at = record_last ? nsteps - 1 : nsteps;
+    std::int64_t s_end = s;
+    bool rebuild_end = false;
+    double bound_end = drift_bound_;
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t b = n * t / T, e = n * (t + 1) / T;
+      std::int64_t sl = s;
+      double bound = drift_bound_;
+      for (;;) {
+        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t);
+        if (T > 1) {
+#pragma omp barrier
+        }
+        if (t == 0) {
+          force_tallies(T, buf_, tally_);
+          ++step_;
+          time_ += dt;
+        }
+        ++sl;
+        const int mode = sl < nsteps ? 1 : 2;
+        update(b, e, mode, T > 1, slots_[t]);
+        if (T > 1) {
+#pragma omp barrier
+        }
+        bool again = false;
+        if (mode == 1) {
+          if (t == 0) add_gravity_work();
+          if (after_drift(bound)) {
+            slots_[t].moved = moved(b, e);
+            if (T > 1) {
+#pragma omp barrier
+            }
+            for (int k = 0; k < T; ++k) again |= slots_[k].moved != 0;
+          }
+        }
+        if (mode == 2 || again || sl >= stop_at) {
+          if (t == 0) {
+            s_end = sl;
+            rebuild_end = again;
+            bound_end = bound;
+          }
+          break;
+        }
+      }
+    }
+    s = s_end;
+    rebuild = rebuild_end;
+    drift_bound_ = bound_end;
   }
 }
 

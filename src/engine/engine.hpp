@@ -86,6 +86,11 @@ class Engine {
   double theta_ = 0.0;
   double z_base_ = 0.0;
   double drift_bound_ = 0.0;  // bound on any grain's displacement since the last build
+  struct alignas(64) StepSlot {  // one thread's results of a grain pass
+    double gw = 0, vmax2 = 0;
+    int moved = 0;
+  };
+  std::vector<StepSlot> slots_;
   double time_ = 0.0;
   std::int64_t step_ = 0;
 };

@@ -75,18 +75,18 @@ inline void split_by_pairs(const PairList& list, std::size_t n, int threads, For
 
 }  // namespace detail
 
-// Evaluates all contacts. Writes g.f / g.t (gravity m g included on flowing grains); when
-// Update, advances the history and the touching/sliding flags in `list` and adds this step's
-// dissipation to `tally` (otherwise, as at setup, springs are read as they are and nothing is
-// written back); when Record, fills `records` with every touching contact in pair order.
+// One thread's share of a force evaluation: phases A and B for its grains (S.begin..S.end),
+// into g.f / g.t directly when it is the only thread (gravity m g included on flowing grains),
+// into its own buffer otherwise (then force_sum). When Update, advances the history and the
+// touching/sliding flags in `list` and leaves this step's dissipation in S.tally (otherwise, as
+// at setup, springs are read as they are and nothing is written back); when Record, fills
+// S.records with the thread's touching contacts in pair order. Call force_prepare first (once
+// per list), and from inside a parallel region of `threads` threads.
 template <class L, bool Record, bool Update>
-void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav,
-                         double dt, int threads, ForceBuffers& buf, EnergyTally& tally, double* elastic,
-                         std::vector<ContactRecord>* records) {
+void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
+                  int threads, ForceBuffers& buf, int tid) {
   const std::size_t n = g.size();
   constexpr int hs = L::history_size;
-  if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
-  detail::split_by_pairs(list, n, threads, buf);
   const double lx = box.lx, ly = box.ly;
   const double dtl = Update ? dt : 0.0;  // setup: springs as they are (LAMMPS: no shear update)
   const Vec3* X = g.x.data();
@@ -103,10 +103,8 @@ void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law
   double* HIST = list.history.data();
   std::uint8_t* TOUCH = list.touching.data();
   std::uint8_t* SLIDE = list.sliding.data();
-
-#pragma omp parallel num_threads(threads)
   {
-    ThreadScratch& S = buf.th[omp_get_thread_num()];
+    ThreadScratch& S = buf.th[tid];
     const std::size_t i0 = S.begin, i1 = S.end;
     const std::size_t npairs = static_cast<std::size_t>(START[i1] - START[i0]);
     if (S.pair.size() < npairs) {
@@ -300,31 +298,58 @@ void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law
     }
     S.tally = KernelTally{dn, dtg, dsl, el};
 
-    // ---- sum the buffers in thread order, with gravity ----
-    if (threads > 1) {
-#pragma omp barrier
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        Vec3 fs = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav), ts = Vec3::Zero();
-        for (int t = 0; t < threads; ++t) {
-          const ThreadScratch& B = buf.th[t];
-          if (i >= B.lo && i < B.hi) {
-            fs += B.F[i - B.lo];
-            ts += B.T[i - B.lo];
-          }
-        }
-        g.f[i] = fs;
-        g.t[i] = ts;
-      }
+  }
+}
+
+// Sizes the per-thread buffers and splits the grains among threads (call once per list).
+inline void force_prepare(const Grains& g, const PairList& list, int threads, ForceBuffers& buf) {
+  if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
+  detail::split_by_pairs(list, g.size(), threads, buf);
+}
+
+// With several threads: grain i's force and torque, summed over the thread buffers in thread
+// order (deterministic), gravity first. Call after every thread's force_thread is done.
+inline void force_sum(Grains& g, const Vec3& grav, int threads, const ForceBuffers& buf, std::size_t i) {
+  Vec3 fs = g.fixed[i] ? Vec3::Zero() : Vec3(g.m[i] * grav), ts = Vec3::Zero();
+  for (int t = 0; t < threads; ++t) {
+    const ThreadScratch& B = buf.th[t];
+    if (i >= B.lo && i < B.hi) {
+      fs += B.F[i - B.lo];
+      ts += B.T[i - B.lo];
     }
   }
+  g.f[i] = fs;
+  g.t[i] = ts;
+}
+
+// Adds the threads' dissipation of one evaluation to `tally`, in thread order.
+inline double force_tallies(int threads, const ForceBuffers& buf, EnergyTally& tally) {
   double e = 0;
-  for (int t = 0; t < threads; ++t) {  // fixed order: deterministic for a thread count
+  for (int t = 0; t < threads; ++t) {
     tally.diss_normal += buf.th[t].tally.diss_normal;
     tally.diss_tangential += buf.th[t].tally.diss_tangential;
     tally.diss_sliding += buf.th[t].tally.diss_sliding;
     e += buf.th[t].tally.elastic;
   }
+  return e;
+}
+
+// A whole force evaluation in its own parallel region (setup steps, record steps, tests).
+template <class L, bool Record, bool Update>
+void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav,
+                         double dt, int threads, ForceBuffers& buf, EnergyTally& tally, double* elastic,
+                         std::vector<ContactRecord>* records) {
+  force_prepare(g, list, threads, buf);
+#pragma omp parallel num_threads(threads)
+  {
+    force_thread<L, Record, Update>(g, box, list, law, grav, dt, threads, buf, omp_get_thread_num());
+    if (threads > 1) {
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < g.size(); ++i) force_sum(g, grav, threads, buf, i);
+    }
+  }
+  const double e = force_tallies(threads, buf, tally);
   if constexpr (Record) {
     records->clear();
     for (int t = 0; t < threads; ++t)

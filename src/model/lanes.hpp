@@ -4,7 +4,7 @@
 // lane). Branches are written as choose(condition, if_true, if_false), which is a plain ?:
 // for double and a lane-wise blend for packs; both evaluate the same arithmetic.
 #include <experimental/simd>
-#if defined(__AVX2__) || defined(__AVX512F__)
+#if defined(__AVX__) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 #include <cstdint>
@@ -39,7 +39,16 @@ CHUTE_INLINE V choose3(const M& c, const V& a, const V& b) {
 }
 
 CHUTE_INLINE double lane_sqrt(double x) { return std::sqrt(x); }
-CHUTE_INLINE Pack lane_sqrt(const Pack& x) { return stdx::sqrt(x); }
+template <class P = Pack>
+CHUTE_INLINE P lane_sqrt(const P& x) {  // (the intrinsic where known: GCC 12's simd sqrt warns)
+#if defined(__AVX512F__)
+  if constexpr (P::size() == 8) return P(_mm512_maskz_sqrt_pd(0xFF, static_cast<__m512d>(x)));
+#endif
+#if defined(__AVX__)
+  if constexpr (P::size() == 4) return P(_mm256_sqrt_pd(static_cast<__m256d>(x)));
+#endif
+  return stdx::sqrt(x);
+}
 CHUTE_INLINE double lane_abs(double x) { return std::fabs(x); }
 CHUTE_INLINE Pack lane_abs(const Pack& x) { return stdx::abs(x); }
 
@@ -48,10 +57,14 @@ CHUTE_INLINE Pack lane_abs(const Pack& x) { return stdx::abs(x); }
 template <class P = Pack>
 CHUTE_INLINE P gather(const double* base, const std::int32_t* idx) {
 #if defined(__AVX512F__)
-  if constexpr (P::size() == 8) return P(_mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8));
+  if constexpr (P::size() == 8)
+    return P(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF,
+                                      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8));
 #endif
 #if defined(__AVX2__)
-  if constexpr (P::size() == 4) return P(_mm256_i32gather_pd(base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), 8));
+  if constexpr (P::size() == 4)
+    return P(_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)),
+                                      _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8));
 #endif
   return P([&](auto l) { return base[idx[l]]; });
 }
