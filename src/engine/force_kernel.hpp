@@ -201,7 +201,7 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
         const Pack ri = gather(R, ii), rj = gather(R, jj);
         const Pack r = lane_sqrt(del.squaredNorm());
         ContactGeometryT<V3> geo;
-        geo.n = del / r;
+        geo.n = del * (1.0 / r);  // one division, not three
         geo.overlap = ri + rj - r;
         const Pack mi = gather(M, ii), mj = gather(M, jj);
         // Fixed grains are those with 1/m = 0.
@@ -251,7 +251,7 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
       const double ri = R[i], rj = R[j];
       const double r = std::sqrt(del.squaredNorm());
       ContactGeometry geo;
-      geo.n = del / r;
+      geo.n = del * (1.0 / r);  // as in the packed loop
       geo.overlap = ri + rj - r;
       const double mi = M[i], mj = M[j];
       const double mm = mi * mj / (mi + mj);
