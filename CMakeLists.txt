@@ -31,7 +31,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 RenderingAnnotation
   RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle
-  FiltersSources FiltersCore IOImage RenderingFreeType)
+  FiltersSources FiltersCore IOImage RenderingFreeType IOInfovis)
+# Off-screen OpenGL: a surfaceless Mesa EGL context (render/offscreen_gl.cpp).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 if(CHUTELAB_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -51,7 +53,7 @@ file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 if(RENDER_SOURCES)
   add_library(chutelab_render STATIC ${RENDER_SOURCES})
   target_include_directories(chutelab_render PUBLIC render)
-  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES})
+  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES} OpenGL::EGL)
   vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
 endif()
 

@@ -1,0 +1,397 @@
+#include "grain_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCoordinate.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPointGaussianMapper.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
+
+#include "grain_dataset.hpp"
+#include "occlusion.hpp"
+#include "offscreen_gl.hpp"
+#include "style.hpp"
+
+namespace chute {
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+// Shades the flat impostor disc like a sphere under a head light: n_z = sqrt(1 - ρ²); the
+// centre keeps the grain's exact colour. Outside the unit disc nothing is drawn.
+const char* kSphereSplat =
+    "//VTK::Color::Impl\n"
+    "float rho2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+    "if (rho2 > 1.0) { discard; }\n"
+    "float shade = 0.25 + 0.75 * sqrt(1.0 - rho2);\n"
+    "ambientColor *= shade;\n"
+    "diffuseColor *= shade;\n";
+
+// Where the grains go on the picture: room for the title above and the legend on the right.
+struct Layout {
+  double left = 0.03, right = 0.80, bottom = 0.04, top = 0.90;  // fractions of the window
+};
+
+vtkDataArray* need(vtkPointData* pd, const char* name) {
+  vtkDataArray* a = pd->GetArray(name);
+  if (!a) throw RenderError(std::string("grain data lack the point array '") + name + "'");
+  return a;
+}
+
+std::string sci(double v) {
+  // 5.6e6 -> "5.6·10⁶"; plain below 1e4.
+  char buf[64];
+  if (v != 0 && (std::abs(v) >= 1e4 || std::abs(v) < 1e-2)) {
+    const int e = int(std::floor(std::log10(std::abs(v))));
+    const double m = v / std::pow(10.0, e);
+    static const char* sup[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    std::string es = e < 0 ? "⁻" : "";
+    for (char ch : std::to_string(std::abs(e))) es += sup[ch - '0'];
+    std::snprintf(buf, sizeof buf, "%.3g·10", m);
+    return buf + es;
+  }
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+ColorBy parse_color_by(const std::string& s) {
+  if (s == "sliding") return ColorBy::Sliding;
+  if (s == "coordination") return ColorBy::Coordination;
+  if (s == "velocity") return ColorBy::Velocity;
+  throw std::invalid_argument("unknown colouring '" + s + "' (allowed: sliding, coordination, velocity)");
+}
+
+const char* to_string(ColorBy c) {
+  switch (c) {
+    case ColorBy::Sliding: return "sliding";
+    case ColorBy::Coordination: return "coordination";
+    case ColorBy::Velocity: return "velocity";
+  }
+  return "?";
+}
+
+std::string frame_title(double theta_deg, double mu, double k_n, double h, double t) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "θ = %.4g°    μ = %.3g    k_n = %s mg/d    H = %.4g d    t = %.2f √(d/g)",
+                theta_deg, mu, sci(k_n).c_str(), h, t);
+  return buf;
+}
+
+struct GrainRenderer::Impl {
+  RenderOptions opt;
+  RenderStats stats;
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> win;
+  vtkNew<vtkRenderer> ren;
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPointGaussianMapper> mapper;
+  vtkNew<vtkActor> actor;
+  vtkNew<vtkTextActor> title;
+  vtkNew<vtkScalarBarActor> bar;
+  vtkNew<vtkLookupTable> lut;
+  bool camera_set = false;
+  double view_height = 1.0;  // world units spanned by the window's height
+
+  explicit Impl(const RenderOptions& o) : opt(o) {
+    if (opt.width < 16 || opt.height < 16) throw RenderError("picture size must be at least 16 x 16 pixels");
+    win = make_offscreen_window(opt.width, opt.height);
+    win->AddRenderer(ren);
+    ren->SetBackground(kColourBackground[0] / 255.0, kColourBackground[1] / 255.0, kColourBackground[2] / 255.0);
+    mapper->SetInputData(poly);
+    mapper->SetScaleArray("radius");
+    mapper->SetScaleFactor(1.0);
+    mapper->EmissiveOff();
+    mapper->SetTriangleScale(2.0);  // smallest triangle that holds the unit disc
+    mapper->SetSplatShaderCode(kSphereSplat);
+    mapper->SetScalarModeToUsePointFieldData();
+    mapper->SelectColorArray("rgb");
+    mapper->SetColorModeToDirectScalars();
+    mapper->ScalarVisibilityOn();
+    actor->SetMapper(mapper);
+    ren->AddActor(actor);
+    if (opt.annotate) {
+      style_text(title->GetTextProperty(), std::max(12, opt.height / 42));
+      title->GetTextProperty()->SetJustificationToLeft();
+      title->GetTextProperty()->SetVerticalJustificationToTop();
+      title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      title->GetPositionCoordinate()->SetValue(0.02, 0.975);
+      ren->AddActor2D(title);
+      setup_legend();
+      ren->AddActor2D(bar);
+    }
+  }
+
+  void setup_legend() {
+    const int fs = std::max(10, opt.height / 55);
+    bar->SetLookupTable(lut);
+    bar->SetOrientationToVertical();
+    bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    bar->SetPosition(0.84, 0.12);
+    bar->SetPosition2(0.14, 0.72);
+    bar->SetMaximumWidthInPixels(std::max(40, opt.width / 10));
+    bar->UnconstrainedFontSizeOn();
+    style_text(bar->GetTitleTextProperty(), fs + 2);
+    style_text(bar->GetLabelTextProperty(), fs);
+    style_text(bar->GetAnnotationTextProperty(), fs);
+    bar->SetTextPositionToSucceedScalarBar();
+    lut->SetNanColor(kColourBase[0] / 255.0, kColourBase[1] / 255.0, kColourBase[2] / 255.0, 1);
+    switch (opt.color) {
+      case ColorBy::Sliding: {
+        // Annotation k is the colour of sliding_state k (see SlidingState).
+        const Rgb cs[4] = {kColourBase, kColourNoContact, kColourSticking, kColourSliding};
+        const char* names[4] = {"base grain", "no contact", "sticking contacts only", "≥ 1 sliding contact"};
+        lut->IndexedLookupOn();
+        lut->SetNumberOfTableValues(4);
+        for (int k = 0; k < 4; ++k) {
+          lut->SetTableValue(k, cs[k][0] / 255.0, cs[k][1] / 255.0, cs[k][2] / 255.0, 1.0);
+          lut->SetAnnotation(vtkVariant(k), names[k]);
+        }
+        lut->Build();
+        bar->SetTitle("grain state");
+        bar->DrawAnnotationsOn();
+        bar->SetDrawNanAnnotation(false);
+        bar->SetTextPositionToPrecedeScalarBar();  // names to the right of the swatches
+        bar->SetPosition(0.81, 0.45);
+        bar->SetPosition2(0.18, 0.30);
+        break;
+      }
+      case ColorBy::Coordination: {
+        const int n = std::max(1, opt.coordination_max) + 1;
+        lut->SetNumberOfTableValues(n);
+        lut->SetTableRange(-0.5, n - 0.5);
+        for (int k = 0; k < n; ++k) {
+          const Rgb c = viridis(double(k) / (n - 1));
+          lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+        }
+        lut->Build();
+        vtkNew<vtkDoubleArray> ticks;
+        for (int k = 0; k < n; ++k) ticks->InsertNextValue(k);
+        bar->SetCustomLabels(ticks);
+        bar->UseCustomLabelsOn();
+        bar->SetLabelFormat("%.0f");
+        bar->SetTitle("Z (contacts)");
+        bar->DrawAnnotationsOff();
+        break;
+      }
+      case ColorBy::Velocity: {
+        lut->SetNumberOfTableValues(256);
+        for (int k = 0; k < 256; ++k) {
+          const Rgb c = viridis(k / 255.0);
+          lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+        }
+        lut->SetTableRange(0, 1);
+        lut->Build();
+        bar->SetTitle("|v| / √(gd)");
+        bar->SetNumberOfLabels(5);
+        bar->SetLabelFormat("%.3g");
+        bar->DrawAnnotationsOff();
+        break;
+      }
+    }
+  }
+
+  // Fits the parallel-projection camera to the grains' bounds inside the layout.
+  void fit_camera(const double b[6]) {
+    vtkCamera* cam = ren->GetActiveCamera();
+    cam->ParallelProjectionOn();
+    const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+    // From the front (−y), a little to the left and above: the flow runs left to right.
+    double dir[3] = {-0.42, -1.0, 0.50};
+    const double dn = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                  (b[5] - b[4]) * (b[5] - b[4]));
+    const double dist = 2.0 * diag + 10.0;
+    cam->SetFocalPoint(c);
+    cam->SetPosition(c[0] + dist * dir[0] / dn, c[1] + dist * dir[1] / dn, c[2] + dist * dir[2] / dn);
+    cam->SetViewUp(0, 0, 1);
+    cam->OrthogonalizeViewUp();
+    // Extents of the bounding box on the camera's right and up axes.
+    double up[3], fwd[3], right[3];
+    cam->GetViewUp(up);
+    cam->GetDirectionOfProjection(fwd);
+    right[0] = fwd[1] * up[2] - fwd[2] * up[1];
+    right[1] = fwd[2] * up[0] - fwd[0] * up[2];
+    right[2] = fwd[0] * up[1] - fwd[1] * up[0];
+    double rmin = HUGE_VAL, rmax = -HUGE_VAL, umin = HUGE_VAL, umax = -HUGE_VAL;
+    for (int k = 0; k < 8; ++k) {
+      const double p[3] = {b[k & 1] - c[0], b[2 + ((k >> 1) & 1)] - c[1], b[4 + ((k >> 2) & 1)] - c[2]};
+      const double r = p[0] * right[0] + p[1] * right[1] + p[2] * right[2];
+      const double u = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
+      rmin = std::min(rmin, r), rmax = std::max(rmax, r), umin = std::min(umin, u), umax = std::max(umax, u);
+    }
+    const Layout L = opt.annotate ? Layout{} : Layout{0.02, 0.98, 0.02, 0.98};
+    const double aspect = double(opt.width) / opt.height;
+    // World height of the window so that the box fits the layout's rectangle both ways.
+    view_height = std::max((umax - umin) / (L.top - L.bottom), (rmax - rmin) / ((L.right - L.left) * aspect));
+    cam->SetParallelScale(0.5 * view_height);
+    // Shift so the box's extents land in the layout rectangle's centre.
+    const double want_r = ((0.5 * (L.left + L.right)) - 0.5) * view_height * aspect;
+    const double want_u = ((0.5 * (L.bottom + L.top)) - 0.5) * view_height;
+    const double sr = 0.5 * (rmin + rmax) - want_r, su = 0.5 * (umin + umax) - want_u;
+    double fp[3], pos[3];
+    cam->GetFocalPoint(fp);
+    cam->GetPosition(pos);
+    for (int i = 0; i < 3; ++i) {
+      const double s = sr * right[i] + su * up[i];
+      fp[i] += s;
+      pos[i] += s;
+    }
+    cam->SetFocalPoint(fp);
+    cam->SetPosition(pos);
+    ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
+    camera_set = true;
+  }
+
+  RgbImage render(vtkUnstructuredGrid* g) {
+    vtkPointData* pd = g->GetPointData();
+    const vtkIdType n = g->GetNumberOfPoints();
+    vtkDataArray* radius = need(pd, "radius");
+    vtkDataArray* fixed = need(pd, "fixed");
+    std::vector<double> xyz(3 * n), rad(n);
+    double b[6] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (vtkIdType k = 0; k < n; ++k) {
+      g->GetPoint(k, &xyz[3 * k]);
+      rad[k] = radius->GetTuple1(k);
+      for (int i = 0; i < 3; ++i) {
+        b[2 * i] = std::min(b[2 * i], xyz[3 * k + i] - rad[k]);
+        b[2 * i + 1] = std::max(b[2 * i + 1], xyz[3 * k + i] + rad[k]);
+      }
+    }
+    if (n == 0) b[0] = b[2] = b[4] = -1, b[1] = b[3] = b[5] = 1;
+    // Frame the periodic box rather than wherever the grains happen to be.
+    const FrameMeta meta = read_frame_meta(g);
+    if (meta.lx > 0 && meta.ly > 0 && n > 0) b[0] = 0, b[1] = meta.lx, b[2] = 0, b[3] = meta.ly;
+    if (!camera_set) fit_camera(b);
+    ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
+
+    // Colours per grain.
+    std::vector<Rgb> colour(n);
+    switch (opt.color) {
+      case ColorBy::Sliding: {
+        vtkDataArray* st = pd->GetArray("sliding_state");
+        vtkDataArray* z = st ? nullptr : need(pd, "coordination");
+        vtkDataArray* sl = st ? nullptr : need(pd, "sliding_contacts");
+        const Rgb cs[4] = {kColourBase, kColourNoContact, kColourSticking, kColourSliding};
+        for (vtkIdType k = 0; k < n; ++k) {
+          int s;
+          if (st) s = std::clamp(int(st->GetTuple1(k)), 0, 3);
+          else s = fixed->GetTuple1(k) ? kStateBase : z->GetTuple1(k) == 0 ? kStateNoContact
+                                                    : sl->GetTuple1(k) == 0 ? kStateSticking : kStateSliding;
+          colour[k] = cs[s];
+        }
+        break;
+      }
+      case ColorBy::Coordination: {
+        vtkDataArray* z = need(pd, "coordination");
+        for (vtkIdType k = 0; k < n; ++k) {
+          double c[3];
+          lut->GetColor(std::min<double>(z->GetTuple1(k), opt.coordination_max), c);
+          colour[k] = fixed->GetTuple1(k) ? kColourBase
+                                          : Rgb{std::uint8_t(std::lround(255 * c[0])), std::uint8_t(std::lround(255 * c[1])),
+                                                std::uint8_t(std::lround(255 * c[2]))};
+        }
+        break;
+      }
+      case ColorBy::Velocity: {
+        vtkDataArray* v = need(pd, "velocity");
+        std::vector<double> speed(n);
+        double vmax = opt.velocity_max;
+        for (vtkIdType k = 0; k < n; ++k) {
+          const double* t = v->GetTuple3(k);
+          speed[k] = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+          if (opt.velocity_max <= 0 && !fixed->GetTuple1(k)) vmax = std::max(vmax, speed[k]);
+        }
+        if (!(vmax > 0)) vmax = 1.0;
+        lut->SetTableRange(0, vmax);
+        for (vtkIdType k = 0; k < n; ++k) colour[k] = fixed->GetTuple1(k) ? kColourBase : viridis(speed[k] / vmax);
+        break;
+      }
+    }
+
+    // Visibility: only grains that can change a pixel go to OpenGL.
+    const auto tc = clock_type::now();
+    std::vector<std::int32_t> keep;
+    if (opt.cull_hidden) {
+      keep = visible_grains(xyz.data(), rad.data(), std::size_t(n), ren->GetActiveCamera(),
+                            ScreenGeometry{opt.width, opt.height, 2});
+    } else {
+      keep.resize(n);
+      for (vtkIdType k = 0; k < n; ++k) keep[k] = std::int32_t(k);
+    }
+    stats.cull_s = opt.cull_hidden ? seconds_since(tc) : 0.0;
+    vtkNew<vtkPoints> pts;
+    pts->SetDataTypeToDouble();
+    pts->SetNumberOfPoints(vtkIdType(keep.size()));
+    vtkNew<vtkDoubleArray> r;
+    r->SetName("radius");
+    r->SetNumberOfTuples(vtkIdType(keep.size()));
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetName("rgb");
+    rgb->SetNumberOfComponents(3);
+    rgb->SetNumberOfTuples(vtkIdType(keep.size()));
+    for (std::size_t m = 0; m < keep.size(); ++m) {
+      const std::int32_t k = keep[m];
+      pts->SetPoint(vtkIdType(m), &xyz[3 * k]);
+      r->SetValue(vtkIdType(m), rad[k]);
+      rgb->SetTypedTuple(vtkIdType(m), colour[k].data());
+    }
+    poly->Initialize();
+    poly->SetPoints(pts);
+    poly->GetPointData()->AddArray(r);
+    poly->GetPointData()->AddArray(rgb);
+    poly->Modified();
+
+    if (opt.annotate) title->SetInput(frame_title(meta.theta_deg, meta.mu, meta.k_n, meta.h_nominal, meta.time).c_str());
+    const auto td = clock_type::now();
+    win->Render();
+    RgbImage img = read_window(win);
+    stats.draw_s = seconds_since(td);
+    stats.grains = std::size_t(n);
+    stats.drawn = keep.size();
+    return img;
+  }
+};
+
+GrainRenderer::GrainRenderer(const RenderOptions& opt) : impl_(std::make_unique<Impl>(opt)) {}
+GrainRenderer::~GrainRenderer() = default;
+RgbImage GrainRenderer::render(vtkUnstructuredGrid* g) { return impl_->render(g); }
+void GrainRenderer::reset_camera() { impl_->camera_set = false; }
+void GrainRenderer::set_velocity_max(double v) { impl_->opt.velocity_max = v; }
+const RenderStats& GrainRenderer::stats() const { return impl_->stats; }
+const RenderOptions& GrainRenderer::options() const { return impl_->opt; }
+double GrainRenderer::pixels_per_unit() const { return impl_->opt.height / impl_->view_height; }
+
+std::array<double, 2> GrainRenderer::project(const double world[3]) const {
+  vtkNew<vtkCoordinate> c;
+  c->SetCoordinateSystemToWorld();
+  c->SetValue(world[0], world[1], world[2]);
+  const double* d = c->GetComputedDoubleDisplayValue(impl_->ren);
+  return {d[0], impl_->opt.height - d[1]};
+}
+
+}  // namespace chute

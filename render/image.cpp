@@ -1,0 +1,80 @@
+#include "image.hpp"
+
+#include <cstring>
+#include <filesystem>
+
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkRenderWindow.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "render_error.hpp"
+
+namespace chute {
+
+RgbImage read_window(vtkRenderWindow* win) {
+  const int* size = win->GetSize();
+  RgbImage img;
+  img.width = size[0];
+  img.height = size[1];
+  vtkNew<vtkUnsignedCharArray> px;
+  win->GetPixelData(0, 0, img.width - 1, img.height - 1, 0, px, 0);
+  if (px->GetNumberOfTuples() != vtkIdType(img.width) * img.height || px->GetNumberOfComponents() != 3)
+    throw RenderError("could not read the rendered image back");
+  img.rgb.resize(std::size_t(img.width) * img.height * 3);
+  const std::size_t row = std::size_t(img.width) * 3;
+  const unsigned char* src = px->GetPointer(0);
+  for (int y = 0; y < img.height; ++y)  // OpenGL rows start at the bottom
+    std::memcpy(&img.rgb[std::size_t(y) * row], src + std::size_t(img.height - 1 - y) * row, row);
+  return img;
+}
+
+void write_png(const RgbImage& img, const std::string& path) {
+  vtkNew<vtkImageData> data;
+  data->SetDimensions(img.width, img.height, 1);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* dst = static_cast<unsigned char*>(data->GetScalarPointer());
+  const std::size_t row = std::size_t(img.width) * 3;
+  for (int y = 0; y < img.height; ++y)  // VTK images start at the bottom too
+    std::memcpy(dst + std::size_t(img.height - 1 - y) * row, &img.rgb[std::size_t(y) * row], row);
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  const std::string tmp = path + ".tmp.png";
+  vtkNew<vtkPNGWriter> w;
+  w->SetFileName(tmp.c_str());
+  w->SetInputData(data);
+  w->Write();
+  if (w->GetErrorCode() != 0) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw RenderError("cannot write '" + path + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+RgbImage read_png(const std::string& path) {
+  vtkNew<vtkPNGReader> r;
+  if (!r->CanReadFile(path.c_str())) throw RenderError("'" + path + "' is not a readable PNG file");
+  r->SetFileName(path.c_str());
+  r->Update();
+  vtkImageData* data = r->GetOutput();
+  int dims[3];
+  data->GetDimensions(dims);
+  const int nc = data->GetNumberOfScalarComponents();
+  RgbImage img;
+  img.width = dims[0];
+  img.height = dims[1];
+  img.rgb.resize(std::size_t(img.width) * img.height * 3);
+  auto* src = static_cast<unsigned char*>(data->GetScalarPointer());
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.rgb[3 * (std::size_t(y) * img.width + x) + c] =
+            src[nc * (std::size_t(img.height - 1 - y) * img.width + x) + (nc >= 3 ? c : 0)];
+  return img;
+}
+
+}  // namespace chute

@@ -1,0 +1,25 @@
+#pragma once
+// An RGB picture in memory (rows top to bottom), as the renderers produce it and the movie
+// encoder and PNG writer consume it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+class vtkRenderWindow;
+
+namespace chute {
+
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // width * height * 3, first row = top of the picture
+
+  const std::uint8_t* at(int x, int y) const { return &rgb[3 * (std::size_t(y) * width + x)]; }
+};
+
+// The window's last rendered frame.
+RgbImage read_window(vtkRenderWindow* win);
+// Through VTK's PNG writer; written to a temporary name, then renamed (no half files).
+void write_png(const RgbImage& img, const std::string& path);
+RgbImage read_png(const std::string& path);
+
+}  // namespace chute
