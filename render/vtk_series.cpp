@@ -76,7 +76,6 @@ void write_pvd(const std::string& path, const std::vector<SeriesFrame>& frames, 
     ts.precision(17);
     ts << t;
     e->SetAttribute("timestep", ts.str().c_str());
-    e->SetAttribute("group", "");
     e->SetIntAttribute("part", part);
     e->SetAttribute("name", name);
     e->SetAttribute("file", file.c_str());
@@ -88,7 +87,7 @@ void write_pvd(const std::string& path, const std::vector<SeriesFrame>& frames, 
   }
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n";
-  vtkXMLUtilities::FlattenElement(root, out, nullptr, 1);
+  root->PrintXML(out, vtkIndent());
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);

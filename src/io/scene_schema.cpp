@@ -82,6 +82,20 @@ std::vector<KeySpec> make_schema() {
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},
       {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+      // ---- output: ParaView files and pictures (render/) ----
+      {"output.vtk_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between ParaView frames (vtk/grains_NNNNNN.vtu, vtk/contacts_NNNNNN.vtp, "
+       "run.pvd); 0 = none"},
+      {"output.vtk_grains", K::Bool, "true", 0, 0, "", "Write the grains file of each frame"},
+      {"output.vtk_contacts", K::Bool, "true", 0, 0, "", "Write the contact-network file of each frame"},
+      {"output.vtk_compressor", K::String, "\"zlib\"", 0, 0, "",
+       "Compression of the VTK files (lz4: faster, larger)", {"zlib", "lz4", "none"}},
+      {"output.snapshot_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between PNG pictures (images/<color>_NNNNNN.png); 0 = none"},
+      {"output.snapshot_color", K::String, "\"sliding\"", 0, 0, "",
+       "Colouring of the pictures", {"sliding", "coordination", "velocity"}},
+      {"output.snapshot_width", K::Integer, "1600", 16, 8192, "px", "Picture width"},
+      {"output.snapshot_height", K::Integer, "1200", 16, 8192, "px", "Picture height"},
   };
 }
 }  // namespace
