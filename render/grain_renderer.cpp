@@ -12,6 +12,8 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkLegendBoxActor.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -25,7 +27,6 @@
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkVariant.h>
 
 #include "grain_dataset.hpp"
 #include "occlusion.hpp"
@@ -53,8 +54,26 @@ const char* kSphereSplat =
 
 // Where the grains go on the picture: room for the title above and the legend on the right.
 struct Layout {
-  double left = 0.03, right = 0.80, bottom = 0.04, top = 0.90;  // fractions of the window
+  double left = 0.03, right = 0.74, bottom = 0.04, top = 0.90;  // fractions of the window
 };
+
+// A shaded disc in the grain's colour on a transparent square: the legend's symbol.
+vtkSmartPointer<vtkImageData> disc_icon(const Rgb& c) {
+  const int n = 48;
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(n, n, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto* p = static_cast<unsigned char*>(img->GetScalarPointer());
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double u = (x + 0.5) / n * 2 - 1, v = (y + 0.5) / n * 2 - 1, rho2 = u * u + v * v;
+      const double shade = rho2 <= 1 ? 0.25 + 0.75 * std::sqrt(1 - rho2) : 0;
+      unsigned char* q = p + 4 * (y * n + x);
+      for (int k = 0; k < 3; ++k) q[k] = static_cast<unsigned char>(std::lround(c[k] * shade));
+      q[3] = rho2 <= 1 ? 255 : 0;
+    }
+  return img;
+}
 
 vtkDataArray* need(vtkPointData* pd, const char* name) {
   vtkDataArray* a = pd->GetArray(name);
@@ -112,7 +131,9 @@ struct GrainRenderer::Impl {
   vtkNew<vtkPointGaussianMapper> mapper;
   vtkNew<vtkActor> actor;
   vtkNew<vtkTextActor> title;
-  vtkNew<vtkScalarBarActor> bar;
+  vtkNew<vtkScalarBarActor> bar;     // colour bar (coordination, velocity)
+  vtkNew<vtkLegendBoxActor> legend;  // categories (sliding)
+  bool legend_is_box = false;
   vtkNew<vtkLookupTable> lut;
   bool camera_set = false;
   double view_height = 1.0;  // world units spanned by the window's height
@@ -142,7 +163,8 @@ struct GrainRenderer::Impl {
       title->GetPositionCoordinate()->SetValue(0.02, 0.975);
       ren->AddActor2D(title);
       setup_legend();
-      ren->AddActor2D(bar);
+      if (legend_is_box) ren->AddActor2D(legend);
+      else ren->AddActor2D(bar);
     }
   }
 
@@ -162,22 +184,20 @@ struct GrainRenderer::Impl {
     lut->SetNanColor(kColourBase[0] / 255.0, kColourBase[1] / 255.0, kColourBase[2] / 255.0, 1);
     switch (opt.color) {
       case ColorBy::Sliding: {
-        // Annotation k is the colour of sliding_state k (see SlidingState).
-        const Rgb cs[4] = {kColourBase, kColourNoContact, kColourSticking, kColourSliding};
-        const char* names[4] = {"base grain", "no contact", "sticking contacts only", "≥ 1 sliding contact"};
-        lut->IndexedLookupOn();
-        lut->SetNumberOfTableValues(4);
+        // A legend of the four states, sliding on top, drawn as filled discs.
+        const Rgb cs[4] = {kColourSliding, kColourSticking, kColourNoContact, kColourBase};
+        const char* names[4] = {"  ≥ 1 sliding contact", "  sticking contacts only", "  no contact", "  base grain"};
+        legend->SetNumberOfEntries(4);
         for (int k = 0; k < 4; ++k) {
-          lut->SetTableValue(k, cs[k][0] / 255.0, cs[k][1] / 255.0, cs[k][2] / 255.0, 1.0);
-          lut->SetAnnotation(vtkVariant(k), names[k]);
+          double black[3] = {0, 0, 0};  // the entry colour is the text's; the icon keeps its own
+          legend->SetEntry(k, disc_icon(cs[k]), names[k], black);
         }
-        lut->Build();
-        bar->SetTitle("grain state");
-        bar->DrawAnnotationsOn();
-        bar->SetDrawNanAnnotation(false);
-        bar->SetTextPositionToPrecedeScalarBar();  // names to the right of the swatches
-        bar->SetPosition(0.81, 0.45);
-        bar->SetPosition2(0.18, 0.30);
+        style_text(legend->GetEntryTextProperty(), fs);
+        legend->BorderOff();
+        legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+        legend->GetPositionCoordinate()->SetValue(0.755, 0.50);
+        legend->GetPosition2Coordinate()->SetValue(0.235, 0.20);
+        legend_is_box = true;
         break;
       }
       case ColorBy::Coordination: {

@@ -42,7 +42,10 @@ void configure_and_write(W* w, const std::string& path, Compressor c) {
   w->EncodeAppendedDataOff();  // raw binary after the XML header
   w->SetHeaderTypeToUInt64();
   switch (c) {
-    case Compressor::ZLib: w->SetCompressorTypeToZLib(); break;
+    case Compressor::ZLib:
+      w->SetCompressorTypeToZLib();
+      w->SetCompressionLevel(1);  // measured: 1.5x faster than the default 5, files 1% larger
+      break;
     case Compressor::LZ4: w->SetCompressorTypeToLZ4(); break;
     case Compressor::None: w->SetCompressorTypeToNone(); break;
   }

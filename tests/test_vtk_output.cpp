@@ -3,6 +3,8 @@
 // collections list every frame; writing them leaves the trajectory unchanged.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

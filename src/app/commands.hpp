@@ -7,6 +7,8 @@ namespace chute {
 
 void add_run_commands(CLI::App& app);   // run, check, demo
 void add_keys_command(CLI::App& app);   // keys
+void add_render_commands(CLI::App& app);  // render, bench-render
+void add_plot_command(CLI::App& app);     // plot
 
 // Folder of the ready scenes (next to the executable's source tree or installed).
 std::string scenes_dir();

@@ -1,0 +1,185 @@
+#include "charts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <vtkAxis.h>
+#include <vtkChartLegend.h>
+#include <vtkChartMatrix.h>
+#include <vtkChartXY.h>
+#include <vtkContextActor.h>
+#include <vtkContextScene.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkBrush.h>
+#include <vtkPlot.h>
+#include <vtkPlotArea.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkVector.h>
+
+#include "offscreen_gl.hpp"
+
+namespace chute {
+
+namespace {
+
+vtkSmartPointer<vtkTable> table_of(const std::vector<std::pair<const char*, std::vector<double>>>& cols) {
+  auto t = vtkSmartPointer<vtkTable>::New();
+  for (const auto& [name, v] : cols) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(vtkIdType(v.size()));
+    for (std::size_t k = 0; k < v.size(); ++k) a->SetValue(vtkIdType(k), v[k]);
+    t->AddColumn(a);
+  }
+  return t;
+}
+
+bool finite_point(const Curve& c, std::size_t k) {
+  return k < c.y.size() && std::isfinite(c.x[k]) && std::isfinite(c.y[k]);
+}
+
+void style_axis(vtkAxis* a, const std::string& title, int fs) {
+  a->SetTitle(title);
+  style_text(a->GetTitleProperties(), fs + 2);
+  style_text(a->GetLabelProperties(), fs);
+  a->GetTitleProperties()->SetBold(false);
+  a->GetGridPen()->SetColor(225, 225, 225);
+}
+
+// y range of a panel's data, for spans that should cover it.
+void y_range(const Panel& p, double& lo, double& hi) {
+  lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& c : p.curves)
+    for (std::size_t k = 0; k < c.x.size(); ++k) {
+      if (!finite_point(c, k)) continue;
+      lo = std::min(lo, c.y[k]), hi = std::max(hi, c.y[k]);
+      if (k < c.lo.size() && std::isfinite(c.lo[k])) lo = std::min(lo, c.lo[k]);
+      if (k < c.hi.size() && std::isfinite(c.hi[k])) hi = std::max(hi, c.hi[k]);
+    }
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
+}
+
+void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
+  style_axis(chart->GetAxis(vtkAxis::BOTTOM), p.x_title, fs);
+  style_axis(chart->GetAxis(vtkAxis::LEFT), p.y_title, fs);
+  bool any = false;
+  for (const auto& c : p.curves)
+    for (std::size_t k = 0; k < c.x.size(); ++k) any = any || finite_point(c, k);
+  if (!any) {
+    chart->SetTitle(p.empty_note.empty() ? "(no data)" : p.empty_note);
+    style_text(chart->GetTitleProperties(), fs);
+    return;
+  }
+  double ylo, yhi;
+  y_range(p, ylo, yhi);
+  const double pad = 0.03 * (yhi - ylo);
+  for (const auto& s : p.spans) {
+    auto t = table_of({{"x", {s.x0, s.x1}}, {"lo", {ylo - pad, ylo - pad}}, {"hi", {yhi + pad, yhi + pad}}});
+    auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
+    area->SetInputData(t);
+    area->SetInputArray(0, "x");
+    area->SetInputArray(1, "lo");
+    area->SetInputArray(2, "hi");
+    area->SetColor(0.85, 0.85, 0.85);
+    area->GetBrush()->SetOpacity(110);
+    area->SetLabel(s.label);
+    area->SetLegendVisibility(!s.label.empty());
+  }
+  for (const auto& c : p.curves) {
+    std::vector<double> x, y, lo, hi;
+    for (std::size_t k = 0; k < c.x.size(); ++k)
+      if (finite_point(c, k)) {
+        x.push_back(c.x[k]);
+        y.push_back(c.y[k]);
+        const bool band = k < c.lo.size() && k < c.hi.size() && std::isfinite(c.lo[k]) && std::isfinite(c.hi[k]);
+        lo.push_back(band ? c.lo[k] : c.y[k]);
+        hi.push_back(band ? c.hi[k] : c.y[k]);
+      }
+    if (x.empty()) continue;
+    auto t = table_of({{"x", x}, {"y", y}, {"lo", lo}, {"hi", hi}});
+    if (!c.lo.empty() && !c.hi.empty()) {
+      auto* band = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
+      band->SetInputData(t);
+      band->SetInputArray(0, "x");
+      band->SetInputArray(1, "lo");
+      band->SetInputArray(2, "hi");
+      band->SetColor(c.colour[0], c.colour[1], c.colour[2], 60);
+      band->SetLegendVisibility(false);
+    }
+    if (c.line) {
+      vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+      line->SetInputData(t, "x", "y");
+      line->SetColor(c.colour[0], c.colour[1], c.colour[2], 255);
+      line->SetWidth(c.width);
+      line->SetLabel(c.label);
+      line->SetLegendVisibility(!c.label.empty() && !c.points);
+    }
+    if (c.points) {
+      auto* pts = vtkPlotPoints::SafeDownCast(chart->AddPlot(vtkChart::POINTS));
+      pts->SetInputData(t, "x", "y");
+      pts->SetColor(c.colour[0], c.colour[1], c.colour[2], 255);
+      pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+      pts->SetMarkerSize(std::max(6.0f, fs * 0.6f));
+      pts->SetLabel(c.label);
+      pts->SetLegendVisibility(!c.label.empty());
+    }
+  }
+  if (p.legend) {
+    chart->SetShowLegend(true);
+    vtkChartLegend* l = chart->GetLegend();
+    l->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+    l->SetVerticalAlignment(vtkChartLegend::TOP);
+    style_text(l->GetLabelProperties(), fs);
+  }
+}
+
+}  // namespace
+
+RgbImage render_figure(const Figure& f) {
+  auto win = make_offscreen_window(f.width, f.height);
+  vtkNew<vtkRenderer> ren;
+  ren->SetBackground(1, 1, 1);
+  win->AddRenderer(ren);
+  const int fs = std::max(10, f.height / 60);
+  const int lines = f.title.empty() ? 0 : 1 + int(std::count(f.title.begin(), f.title.end(), '\n'));
+  const int title_px = lines * int(1.6 * (fs + 4)) + (lines ? fs : 0);
+
+  vtkNew<vtkContextActor> actor;
+  vtkNew<vtkChartMatrix> matrix;
+  const int cols = std::max(1, f.columns);
+  const int rows = std::max<int>(1, (int(f.panels.size()) + cols - 1) / cols);
+  matrix->SetSize(vtkVector2i(cols, rows));
+  matrix->SetBorders(fs, fs, fs, title_px + fs / 2);
+  matrix->SetGutter(vtkVector2f(3.5f * fs, 3.0f * fs));
+  for (std::size_t k = 0; k < f.panels.size(); ++k) {
+    const int c = int(k) % cols, r = rows - 1 - int(k) / cols;  // row 0 is the bottom one
+    vtkNew<vtkChartXY> chart;
+    matrix->SetChart(vtkVector2i(c, r), chart);
+    fill_chart(chart, f.panels[k], fs);
+  }
+  actor->GetScene()->AddItem(matrix);
+  ren->AddActor(actor);
+  if (lines) {
+    vtkNew<vtkTextActor> title;
+    title->SetInput(f.title.c_str());
+    style_text(title->GetTextProperty(), fs + 4);
+    title->GetTextProperty()->SetJustificationToCentered();
+    title->GetTextProperty()->SetVerticalJustificationToTop();
+    title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    title->GetPositionCoordinate()->SetValue(0.5, 1.0 - double(fs) / 2 / f.height);
+    ren->AddActor2D(title);
+  }
+  win->Render();
+  return read_window(win);
+}
+
+void write_figure(const Figure& f, const std::string& path) { write_png(render_figure(f), path); }
+
+}  // namespace chute

@@ -1,0 +1,45 @@
+#pragma once
+// Figures of line plots in panels, drawn with VTK's chart classes (vtkChartXY in a
+// vtkChartMatrix) on the off-screen context: the plotting layer of profiles, time series,
+// sweep overlays and parameter panels.
+#include <string>
+#include <vector>
+
+#include "image.hpp"
+#include "style.hpp"
+
+namespace chute {
+
+struct Curve {
+  std::vector<double> x, y;     // NaN points are skipped
+  std::string label;            // legend entry ("" = not in the legend)
+  Rgb colour{0, 0, 0};
+  bool line = true, points = false;
+  float width = 2.0f;
+  std::vector<double> lo, hi;   // optional shaded band (same x), e.g. y ± error
+};
+
+struct Span {  // a shaded interval of x across the whole panel (e.g. the averaging window)
+  double x0 = 0, x1 = 0;
+  std::string label;
+};
+
+struct Panel {
+  std::string x_title, y_title;
+  std::vector<Curve> curves;
+  std::vector<Span> spans;
+  bool legend = false;
+  std::string empty_note;  // shown in the title when the panel has no data
+};
+
+struct Figure {
+  std::string title;        // one or more lines ('\n')
+  int columns = 1;          // panels fill rows left to right, top to bottom
+  std::vector<Panel> panels;
+  int width = 1600, height = 1000;
+};
+
+RgbImage render_figure(const Figure& f);
+void write_figure(const Figure& f, const std::string& png_path);
+
+}  // namespace chute
