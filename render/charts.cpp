@@ -81,14 +81,14 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
   y_range(p, ylo, yhi);
   const double pad = 0.03 * (yhi - ylo);
   for (const auto& s : p.spans) {
-    auto t = table_of({{"x", {s.x0, s.x1}}, {"lo", {ylo - pad, ylo - pad}}, {"hi", {yhi + pad, yhi + pad}}});
+    const double xm = 0.5 * (s.x0 + s.x1);  // vtkPlotArea draws nothing for only two points
+    auto t = table_of({{"x", {s.x0, xm, s.x1}}, {"lo", {ylo - pad, ylo - pad, ylo - pad}}, {"hi", {yhi + pad, yhi + pad, yhi + pad}}});
     auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
     area->SetInputData(t);
     area->SetInputArray(0, "x");
     area->SetInputArray(1, "lo");
     area->SetInputArray(2, "hi");
-    area->SetColor(0.85, 0.85, 0.85);
-    area->GetBrush()->SetOpacity(110);
+    area->SetColor(160, 160, 160, 90);
     area->SetLabel(s.label);
     area->SetLegendVisibility(!s.label.empty());
   }
@@ -156,8 +156,9 @@ RgbImage render_figure(const Figure& f) {
   const int cols = std::max(1, f.columns);
   const int rows = std::max<int>(1, (int(f.panels.size()) + cols - 1) / cols);
   matrix->SetSize(vtkVector2i(cols, rows));
-  matrix->SetBorders(fs, fs, fs, title_px + fs / 2);
-  matrix->SetGutter(vtkVector2f(3.5f * fs, 3.0f * fs));
+  // Axis labels and titles sit outside each chart's rectangle: leave room for them.
+  matrix->SetBorders(6 * fs, 4 * fs, 2 * fs, title_px + fs);
+  matrix->SetGutter(vtkVector2f(7.0f * fs, 5.0f * fs));
   for (std::size_t k = 0; k < f.panels.size(); ++k) {
     const int c = int(k) % cols, r = rows - 1 - int(k) / cols;  // row 0 is the bottom one
     vtkNew<vtkChartXY> chart;

@@ -81,22 +81,6 @@ vtkDataArray* need(vtkPointData* pd, const char* name) {
   return a;
 }
 
-std::string sci(double v) {
-  // 5.6e6 -> "5.6·10⁶"; plain below 1e4.
-  char buf[64];
-  if (v != 0 && (std::abs(v) >= 1e4 || std::abs(v) < 1e-2)) {
-    const int e = int(std::floor(std::log10(std::abs(v))));
-    const double m = v / std::pow(10.0, e);
-    static const char* sup[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
-    std::string es = e < 0 ? "⁻" : "";
-    for (char ch : std::to_string(std::abs(e))) es += sup[ch - '0'];
-    std::snprintf(buf, sizeof buf, "%.3g·10", m);
-    return buf + es;
-  }
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 }  // namespace
 
 ColorBy parse_color_by(const std::string& s) {
@@ -118,7 +102,7 @@ const char* to_string(ColorBy c) {
 std::string frame_title(double theta_deg, double mu, double k_n, double h, double t) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "θ = %.4g°    μ = %.3g    k_n = %s mg/d    H = %.4g d    t = %.2f √(d/g)",
-                theta_deg, mu, sci(k_n).c_str(), h, t);
+                theta_deg, mu, pretty_number(k_n).c_str(), h, t);
   return buf;
 }
 

@@ -37,7 +37,7 @@ std::string run_title(const RunData& r) {
   };
   add("theta_deg", "θ", "°");
   add("mu", "μ", "");
-  add("k_n", "k_n", " mg/d");
+  if (const double k = summary_number(r.summary, "k_n"); std::isfinite(k)) p += (p.empty() ? "" : "    ") + std::string("k_n = ") + pretty_number(k) + " mg/d";
   add("H_nominal", "H", " d");
   add("H_measured", "H_measured", " d");
   return p.empty() ? t : t + "\n" + p;

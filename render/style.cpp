@@ -2,12 +2,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include <vtkTextProperty.h>
 
 namespace chute {
+
+std::string pretty_number(double v) {
+  char buf[64];
+  if (v != 0 && (std::abs(v) >= 1e4 || std::abs(v) < 1e-2)) {
+    const int e = int(std::floor(std::log10(std::abs(v))));
+    const double m = v / std::pow(10.0, e);
+    static const char* sup[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    std::string es = e < 0 ? "⁻" : "";
+    for (char ch : std::to_string(std::abs(e))) es += sup[ch - '0'];
+    std::snprintf(buf, sizeof buf, "%.3g·10", m);
+    return buf + es;
+  }
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 Rgb viridis(double t) {
   // Nine samples of matplotlib's viridis, linearly interpolated.

@@ -17,6 +17,9 @@ constexpr Rgb kColourNoContact{240, 228, 66}; // yellow: no contact
 constexpr Rgb kColourBase{150, 150, 150};     // neutral grey: base grains
 constexpr Rgb kColourBackground{255, 255, 255};
 
+// 5.6e6 -> "5.6·10⁶" (plain below 10⁴ and above 10⁻²).
+std::string pretty_number(double v);
+
 // Viridis, t in [0, 1] (clamped).
 Rgb viridis(double t);
 // Curve colours for overlays (cycled).

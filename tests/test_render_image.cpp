@@ -54,5 +54,63 @@ TEST_F(RenderImage, SlidingColoursAtProjectedGrains) {
   EXPECT_LE(colour_distance(at(s.F), kColourBase), 8);
 }
 
+TEST_F(RenderImage, CoordinationAndVelocityColours) {
+  testing::SixGrains s;
+  auto grid = grains_dataset(s.snapshot(), 10.0);
+  RenderOptions o;
+  o.width = 400;
+  o.height = 300;
+  o.color = ColorBy::Coordination;
+  GrainRenderer r(o);
+  RgbImage img = r.render(grid);
+  auto at = [&](const GrainRenderer& rr, const RgbImage& im, int g) {
+    const auto p = rr.project(s.grains.x[g].data());
+    return im.at(int(std::lround(p[0])), int(std::lround(p[1])));
+  };
+  // Colour bar 0..8: one contact is the second of nine viridis steps.
+  EXPECT_LE(colour_distance(at(r, img, s.A), viridis(1.0 / 8)), 8);
+  EXPECT_LE(colour_distance(at(r, img, s.E), viridis(0.0)), 8);
+  EXPECT_LE(colour_distance(at(r, img, s.F), kColourBase), 8);
+
+  o.color = ColorBy::Velocity;
+  o.velocity_max = 2.0;
+  GrainRenderer rv(o);
+  img = rv.render(grid);
+  // A moves at |v| = sqrt(1 + 0.01) of a 0..2 colour bar; the others rest.
+  EXPECT_LE(colour_distance(at(rv, img, s.A), viridis(std::sqrt(1.01) / 2.0)), 8);
+  EXPECT_LE(colour_distance(at(rv, img, s.C), viridis(0.0)), 8);
+}
+
+// A dense block: most grains are hidden. Sending only the visible ones must not change a
+// single pixel, and must send fewer.
+TEST_F(RenderImage, HiddenGrainTestDoesNotChangeThePicture) {
+  testing::ConstructedState s;
+  s.box.lx = 10;
+  s.box.ly = 8;
+  std::uint32_t seed = 12345;
+  auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0; };
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 10; ++x)
+        s.add(x + 0.5 + 0.2 * (rnd() - 0.5), y + 0.5 + 0.2 * (rnd() - 0.5), 0.5 + z * 0.95, 0.45 + 0.1 * rnd(), z == 0);
+  for (std::size_t k = 0; k + 1 < s.grains.size(); k += 3) s.touch(int(k), int(k + 1), k % 2 == 0, 1.0, 0.5);
+  auto grid = grains_dataset(s.snapshot(), 7.0);
+  RenderOptions o;
+  o.width = 480;
+  o.height = 360;
+  o.cull_hidden = false;
+  GrainRenderer all(o);
+  const RgbImage a = all.render(grid);
+  o.cull_hidden = true;
+  GrainRenderer culled(o);
+  const RgbImage b = culled.render(grid);
+  EXPECT_EQ(all.stats().drawn, s.grains.size());
+  EXPECT_LT(culled.stats().drawn, s.grains.size() * 7 / 10);  // the hidden interior is not sent
+  ASSERT_EQ(a.rgb.size(), b.rgb.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.rgb.size(); ++k) differ += a.rgb[k] != b.rgb[k];
+  EXPECT_EQ(differ, 0u);
+}
+
 }  // namespace
 }  // namespace chute
