@@ -172,9 +172,14 @@ struct GrainRenderer::Impl {
         const Rgb cs[4] = {kColourSliding, kColourSticking, kColourNoContact, kColourBase};
         const char* names[4] = {"  ≥ 1 sliding contact", "  sticking contacts only", "  no contact", "  base grain"};
         legend->SetNumberOfEntries(4);
+        // Icons only; VTK insists on a symbol too, so give it one point and no cells (invisible).
+        vtkNew<vtkPolyData> no_symbol;
+        vtkNew<vtkPoints> one;
+        one->InsertNextPoint(0, 0, 0);
+        no_symbol->SetPoints(one);
         for (int k = 0; k < 4; ++k) {
           double black[3] = {0, 0, 0};  // the entry colour is the text's; the icon keeps its own
-          legend->SetEntry(k, disc_icon(cs[k]), names[k], black);
+          legend->SetEntry(k, no_symbol, disc_icon(cs[k]), names[k], black);
         }
         style_text(legend->GetEntryTextProperty(), fs);
         legend->BorderOff();

@@ -104,6 +104,7 @@ BenchState make_state(std::size_t n_flow) {
 struct Timing {
   double first = 0, mean = 0, min = 1e300, cull = 0, draw = 0;
   std::size_t drawn = 0;
+  RgbImage last;
 };
 
 Timing time_render(vtkUnstructuredGrid* grid, RenderOptions ro, int frames, const std::string& keep) {
@@ -123,6 +124,7 @@ Timing time_render(vtkUnstructuredGrid* grid, RenderOptions ro, int frames, cons
     t.draw += r.stats().draw_s / frames;
   }
   t.drawn = r.stats().drawn;
+  t.last = std::move(img);
   return t;
 }
 
@@ -156,9 +158,12 @@ int run_render_bench(const RenderBenchOptions& o) {
     ro.height = o.height;
     for (ColorBy c : {ColorBy::Sliding, ColorBy::Velocity}) {
       ro.color = c;
+      RgbImage culled;
       for (bool cull : {true, false}) {
         ro.cull_hidden = cull;
-        const Timing t = time_render(grid, ro, o.frames, c == ColorBy::Sliding && cull ? o.keep_png : "");
+        Timing t = time_render(grid, ro, o.frames, c == ColorBy::Sliding && cull ? o.keep_png : "");
+        if (cull) culled = std::move(t.last);
+        else out["render"][std::string(to_string(c))]["same_picture_as_no_culling"] = culled.rgb == t.last.rgb;
         out["render"][std::string(to_string(c)) + (cull ? "" : "_no_culling")] = {
             {"first_frame_s", t.first}, {"mean_frame_s", t.mean}, {"min_frame_s", t.min},
             {"cull_s", t.cull},          {"draw_and_read_s", t.draw}, {"grains_drawn", t.drawn}};
@@ -199,6 +204,9 @@ int run_render_bench(const RenderBenchOptions& o) {
       std::printf("%-26s %9.3f %9.3f %9.3f %9.3f %9.3f %9zu\n", k.c_str(), double(v["first_frame_s"]),
                   double(v["mean_frame_s"]), double(v["min_frame_s"]), double(v["cull_s"]),
                   double(v["draw_and_read_s"]), std::size_t(v["grains_drawn"]));
+    std::printf("culled pictures identical to unculled: sliding %s, velocity %s\n",
+                out["render"]["sliding"]["same_picture_as_no_culling"] ? "yes" : "NO",
+                out["render"]["velocity"]["same_picture_as_no_culling"] ? "yes" : "NO");
     std::printf("%-26s %9s %9s %9s %9s\n", "VTK files (s per frame)", "vtu", "vtp", "vtu MB", "vtp MB");
     for (const char* c : {"zlib", "lz4", "none"}) {
       const auto& v = out["vtk_write"][c];
