@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   chute::add_keys_command(app);
   chute::add_render_commands(app);
   chute::add_plot_command(app);
+  chute::add_live_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

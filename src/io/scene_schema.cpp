@@ -38,8 +38,9 @@ std::vector<KeySpec> make_schema() {
        "Tangential damping per unit effective mass (paper: 0)"},
       {"contact.mu", K::Number, "0.5", 0.0, 100.0, "", "Grain–grain friction coefficient"},
       // ---- time step ----
-      {"time.n_c", K::Number, "50", 4.0, 1e6, "",
-       "Steps per contact time: dt = t_c / n_c (t_c of a mean pair)"},
+      {"time.n_c", K::Number, "0", 0.0, 1e6, "",
+       "Steps per contact time: dt = t_c / n_c (t_c of a mean pair); 0 = 50 unless time.dt is "
+       "given"},
       {"time.dt", K::Number, "0.0", 0.0, 1.0, "sqrt(d/g)",
        "Time step given directly (0 = derive from n_c; give one of the two)"},
       // ---- bumpy base ----
@@ -96,6 +97,17 @@ std::vector<KeySpec> make_schema() {
        "Colouring of the pictures", {"sliding", "coordination", "velocity"}},
       {"output.snapshot_width", K::Integer, "1600", 16, 8192, "px", "Picture width"},
       {"output.snapshot_height", K::Integer, "1200", 16, 8192, "px", "Picture height"},
+      // ---- health checks ----
+      {"health.interval", K::Number, "0.5", 1e-6, 1e6, "sqrt(d/g)",
+       "Time between health checks (NaN, overlaps, escapes, energy balance)"},
+      {"health.max_overlap", K::Number, "0.1", 1e-6, 1.0, "d",
+       "Largest overlap allowed before the run stops (grains too soft or dt too large)"},
+      {"health.overlap_rule", K::Number, "0.01", 0.0, 1.0, "d",
+       "Rule of thumb for the mean overlap: reported as health.overlap_rule_ok"},
+      {"health.below_base", K::Number, "1.0", 0.0, 100.0, "d",
+       "How far below the base surface a flowing grain centre may go before the run stops"},
+      {"health.max_height", K::Number, "1000.0", 1.0, 1e7, "d",
+       "How far above the base surface a grain may go before the run stops"},
   };
 }
 }  // namespace
