@@ -101,8 +101,13 @@ const char* to_string(ColorBy c) {
 
 std::string frame_title(double theta_deg, double mu, double k_n, double h, double t) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "θ = %.4g°    μ = %.3g    k_n = %s mg/d    H = %.4g d    t = %.2f √(d/g)",
-                theta_deg, mu, pretty_number(k_n).c_str(), h, t);
+  std::string hs;
+  if (h > 0) {
+    std::snprintf(buf, sizeof buf, "    H = %.4g d", h);
+    hs = buf;
+  }
+  std::snprintf(buf, sizeof buf, "θ = %.4g°    μ = %.3g    k_n = %s mg/d%s    t = %.2f √(d/g)", theta_deg, mu,
+                pretty_number(k_n).c_str(), hs.c_str(), t);
   return buf;
 }
 

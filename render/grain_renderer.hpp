@@ -55,7 +55,8 @@ class GrainRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Title line of a frame: "θ = 24°   μ = 0.5   k_n = 5.6·10⁶ mg/d   H = 20 d   t = 12.5 √(d/g)".
+// Title line of a frame: "θ = 24°   μ = 0.5   k_n = 5.6·10⁶ mg/d   H = 20 d   t = 12.5 √(d/g)"
+// (H left out when h <= 0, i.e. unknown).
 std::string frame_title(double theta_deg, double mu, double k_n, double h, double t);
 
 }  // namespace chute
