@@ -131,6 +131,24 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
       pts->SetLegendVisibility(!c.label.empty());
     }
   }
+  // Markers at the ends of a scatter would be cut in half by the axes: pad the x range.
+  bool markers = false;
+  double xlo = HUGE_VAL, xhi = -HUGE_VAL;
+  for (const auto& c : p.curves) {
+    markers = markers || c.points;
+    for (std::size_t k = 0; k < c.x.size(); ++k)
+      if (finite_point(c, k)) xlo = std::min(xlo, c.x[k]), xhi = std::max(xhi, c.x[k]);
+  }
+  if (markers && xlo < xhi) {
+    vtkAxis* x = chart->GetAxis(vtkAxis::BOTTOM);
+    const double m = 0.04 * (xhi - xlo);
+    x->SetBehavior(vtkAxis::FIXED);
+    x->SetRange(xlo - m, xhi + m);
+    vtkAxis* y = chart->GetAxis(vtkAxis::LEFT);
+    const double my = 0.06 * (yhi - ylo);
+    y->SetBehavior(vtkAxis::FIXED);
+    y->SetRange(ylo - my, yhi + my);
+  }
   if (p.legend) {
     chart->SetShowLegend(true);
     vtkChartLegend* l = chart->GetLegend();

@@ -57,7 +57,9 @@ int do_plot(const PlotArgs& a) {
     }
     if (runs.size() > 1) {
       OverlayOptions o;
-      o.columns = split(a.quantities);
+      o.columns.clear();
+      for (const auto& q : split(a.quantities))  // overlays: profile columns only
+        if (q != "zeta" && q.rfind("summary.", 0) != 0) o.columns.push_back(q);
       o.z_over_h = a.z_over_h;
       const std::string p = a.out + "/profiles_overlay.png";
       write_figure(profile_overlay_figure(runs, labels, o), p);
