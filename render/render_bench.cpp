@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +28,13 @@ namespace {
 
 using clk = std::chrono::steady_clock;
 double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
+// CPU seconds of the whole process (all threads, llvmpipe's included): on a busy machine the
+// wall time says little, the CPU time per frame still does.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 // The paper's box (25.3 d x 20 d) filled to N grains: a lattice of spacing ~1 d with jitter and
 // polydispersity, on one layer of base grains; neighbours closer than contact touch, a third of
@@ -102,7 +111,7 @@ BenchState make_state(std::size_t n_flow) {
 }
 
 struct Timing {
-  double first = 0, mean = 0, min = 1e300, cull = 0, draw = 0;
+  double first = 0, mean = 0, min = 1e300, cull = 0, draw = 0, cpu = 0;
   std::size_t drawn = 0;
   RgbImage last;
 };
@@ -114,6 +123,7 @@ Timing time_render(vtkUnstructuredGrid* grid, RenderOptions ro, int frames, cons
   RgbImage img = r.render(grid);
   t.first = since(t0);
   if (!keep.empty()) write_png(img, keep);
+  const double c0 = cpu_now();
   for (int k = 0; k < frames; ++k) {
     t0 = clk::now();
     img = r.render(grid);
@@ -123,9 +133,20 @@ Timing time_render(vtkUnstructuredGrid* grid, RenderOptions ro, int frames, cons
     t.cull += r.stats().cull_s / frames;
     t.draw += r.stats().draw_s / frames;
   }
+  t.cpu = (cpu_now() - c0) / frames;
   t.drawn = r.stats().drawn;
   t.last = std::move(img);
   return t;
+}
+
+std::string load_average() {
+  FILE* f = std::fopen("/proc/loadavg", "r");
+  char buf[64] = "?";
+  if (f) {
+    if (std::fscanf(f, "%63s", buf) != 1) buf[0] = '?', buf[1] = 0;
+    std::fclose(f);
+  }
+  return buf;
 }
 
 }  // namespace
@@ -152,6 +173,7 @@ int run_render_bench(const RenderBenchOptions& o) {
     out["contacts"] = s.contacts.size();
     out["size"] = std::to_string(o.width) + "x" + std::to_string(o.height);
     out["state_build_s"] = build_s;
+    out["load_average"] = load_average();
 
     RenderOptions ro;
     ro.width = o.width;
@@ -166,7 +188,8 @@ int run_render_bench(const RenderBenchOptions& o) {
         else out["render"][std::string(to_string(c))]["same_picture_as_no_culling"] = culled.rgb == t.last.rgb;
         out["render"][std::string(to_string(c)) + (cull ? "" : "_no_culling")] = {
             {"first_frame_s", t.first}, {"mean_frame_s", t.mean}, {"min_frame_s", t.min},
-            {"cull_s", t.cull},          {"draw_and_read_s", t.draw}, {"grains_drawn", t.drawn}};
+            {"cull_s", t.cull},          {"draw_and_read_s", t.draw}, {"grains_drawn", t.drawn},
+            {"cpu_per_frame_s", t.cpu}};
       }
     }
     const fs::path dir = fs::temp_directory_path() / ("chutelab_bench_render_" + std::to_string(::getpid()));
@@ -198,12 +221,14 @@ int run_render_bench(const RenderBenchOptions& o) {
                 std::size_t(out["grains"]), std::size_t(out["flowing_grains"]), s.contacts.size(),
                 out["size"].get<std::string>().c_str(), out["renderer"].get<std::string>().c_str(),
                 out["rasteriser_threads"].get<std::string>().c_str());
-    std::printf("%-26s %9s %9s %9s %9s %9s %9s\n", "picture (s per frame)", "first", "mean", "min", "cull",
-                "draw+read", "drawn");
+    std::printf("%-26s %9s %9s %9s %9s %9s %9s %9s\n", "picture (s per frame)", "first", "mean", "min", "cull",
+                "draw+read", "cpu", "drawn");
     for (auto& [k, v] : out["render"].items())
-      std::printf("%-26s %9.3f %9.3f %9.3f %9.3f %9.3f %9zu\n", k.c_str(), double(v["first_frame_s"]),
+      std::printf("%-26s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %9zu\n", k.c_str(), double(v["first_frame_s"]),
                   double(v["mean_frame_s"]), double(v["min_frame_s"]), double(v["cull_s"]),
-                  double(v["draw_and_read_s"]), std::size_t(v["grains_drawn"]));
+                  double(v["draw_and_read_s"]), double(v["cpu_per_frame_s"]), std::size_t(v["grains_drawn"]));
+    std::printf("(wall seconds; cpu = CPU seconds of all threads per frame; load average now %s)\n",
+                load_average().c_str());
     std::printf("culled pictures identical to unculled: sliding %s, velocity %s\n",
                 out["render"]["sliding"]["same_picture_as_no_culling"] ? "yes" : "NO",
                 out["render"]["velocity"]["same_picture_as_no_culling"] ? "yes" : "NO");
