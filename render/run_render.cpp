@@ -60,7 +60,7 @@ std::string render_run_frame(const std::string& run_dir, int index, const Render
   std::string path = out;
   if (path.empty()) {
     char name[128];
-    std::snprintf(name, sizeof name, "/images/%s_%06d.png", to_string(opt.color), f->index);
+    std::snprintf(name, sizeof name, "/images/%s_frame_%06d.png", to_string(opt.color), f->index);
     path = run_dir + name;
   }
   write_png(r.render(grid), path);

@@ -15,7 +15,8 @@ struct RenderRequestError : std::runtime_error {
 };
 
 // Frame index (NNNNNN of vtk/grains_NNNNNN.vtu); -1 = the last frame.
-// out "" = RUN/images/<color>_NNNNNN.png. Returns the file written.
+// out "" = RUN/images/<color>_frame_NNNNNN.png (N: the frame; run snapshots are
+// images/<color>_NNNNNN.png, N counting pictures). Returns the file written.
 std::string render_run_frame(const std::string& run_dir, int index, const RenderOptions& opt,
                              const std::string& out);
 

@@ -57,9 +57,9 @@ TEST_F(RenderCommand, PictureOfTheLastFrame) {
   std::size_t ink = 0;
   for (std::size_t k = 0; k < img.rgb.size(); k += 3) ink += img.rgb[k] < 200 || img.rgb[k + 2] < 200;
   EXPECT_GT(ink, 2000u);
-  // Default name: images/<color>_NNNNNN.png of the frame asked for.
+  // Default name: images/<color>_frame_NNNNNN.png of the frame asked for.
   ASSERT_EQ(run("render " + (dir / "run").string() + " --step 1 --color velocity --width 64 --height 48"), 0);
-  EXPECT_TRUE(fs::exists(dir / "run/images/velocity_000001.png"));
+  EXPECT_TRUE(fs::exists(dir / "run/images/velocity_frame_000001.png"));
 }
 
 TEST_F(RenderCommand, MovieHasOneFramePerOutput) {

@@ -60,7 +60,7 @@ void add_render_commands(CLI::App& app) {
   step->excludes(last);
   r->add_option("--color", a->color, "Colouring: sliding (categorical), coordination, velocity")
       ->check(CLI::IsMember({"sliding", "coordination", "velocity"}));
-  auto* out = r->add_option("--out,-o", a->out, "PNG file (default: RUN_DIR/images/<color>_NNNNNN.png)");
+  auto* out = r->add_option("--out,-o", a->out, "PNG file (default: RUN_DIR/images/<color>_frame_NNNNNN.png)");
   r->add_option("--width", a->width, "Picture width, pixels")->check(CLI::Range(16, 8192));
   r->add_option("--height", a->height, "Picture height, pixels")->check(CLI::Range(16, 8192));
   auto* movie = r->add_option("--movie", a->movie, "Encode every frame into this MP4 instead (ffmpeg)");
