@@ -226,7 +226,8 @@ TEST(VtkOutput, ObserverWritesSeriesAndCollections) {
   fs::remove_all(dir);
 }
 
-// A tiny chute run twice through the program, with and without VTK output: same final state.
+// A tiny chute run twice through the program, with and without VTK output and pictures: same
+// final state.
 TEST(VtkOutput, WritingDoesNotChangeTheTrajectory) {
   const fs::path dir = fresh_dir("trajectory");
   {
@@ -243,7 +244,11 @@ TEST(VtkOutput, WritingDoesNotChangeTheTrajectory) {
     return std::system(cmd.c_str());
   };
   ASSERT_EQ(run("plain", ""), 0);
-  ASSERT_EQ(run("vtk", "--set output.vtk_interval=0.25"), 0);
+  // ParaView files and pictures both on: neither may change the trajectory.
+  ASSERT_EQ(run("vtk", "--set output.vtk_interval=0.25 --set output.snapshot_interval=1.0 "
+                       "--set output.snapshot_width=64 --set output.snapshot_height=48"),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "vtk/images/sliding_000000.png"));
   // One frame at every multiple of the interval (in steps) up to the last step.
   nlohmann::json sum;
   std::ifstream(dir / "vtk/summary.json") >> sum;
