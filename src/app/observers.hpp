@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/runner.hpp"
 #include "chute/chute_config.hpp"
 #include "io/scene.hpp"
 #include "measure/observer.hpp"
@@ -12,5 +13,17 @@ namespace chute {
 
 std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const ChuteConfig& cfg,
                                                       const std::string& run_dir);
+
+// Stage end conditions ("arrested", "steady" from the time series' regime classifier,
+// "converged" from the profiles' errors), judged every check_interval time units.
+struct JudgeSpec {
+  StageJudge judge;
+  double check_interval = 1.0;
+};
+JudgeSpec make_stage_judge(const std::vector<std::unique_ptr<Observer>>& observers, const Scene& scene);
+
+// profiles.converge_tol > 0 makes every measuring stage end once converged; a stage asking for
+// "converged" without a tolerance is a scene error.
+void apply_convergence_ends(const Scene& scene, std::vector<Stage>& stages);
 
 }  // namespace chute

@@ -42,6 +42,7 @@ int check_scene(const std::string& path, const std::vector<std::string>& sets) {
   try {
     Scene s = Scene::from_file(path, sets);
     ChuteConfig c = chute_config(s);
+    apply_convergence_ends(s, c.stages);
     std::printf("%s: valid\n", path.c_str());
     std::printf("  box %.4g x %.4g d, H = %.4g d -> %zu flowing grains on a %.4g d bumpy base\n",
                 c.box.lx, c.box.ly, c.h_nominal, c.flowing_count(), c.base.depth);
@@ -66,6 +67,7 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
   try {
     scene = Scene::from_file(a.scene, a.sets);
     cfg = chute_config(scene);
+    apply_convergence_ends(scene, cfg.stages);
     dir = a.out.empty() ? "runs/" + scene.name() : a.out;
     prepare_run_folder(dir, a.force);  // refuses to overwrite; checks it is writable
   } catch (const SceneError& e) {
@@ -98,12 +100,8 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     Runner runner(*engine, cfg.stages, &progress);
     auto observers = make_observers(scene, cfg, dir);
     for (auto& o : observers) runner.add(o.get());
-    runner.set_judge(
-        [n = double(init.n_flowing)](const Stage& st, const Snapshot& s) {
-          // Without the regime classifier, "arrested" means negligible kinetic energy.
-          return st.until == StageEnd::Arrested && n > 0 && kinetic_energy(s.grains) / n < 1e-5;
-        },
-        1.0);
+    const JudgeSpec judge = make_stage_judge(observers, scene);
+    runner.set_judge(judge.judge, judge.check_interval);
 
     g_stop = false;
     auto old_int = std::signal(SIGINT, on_signal);

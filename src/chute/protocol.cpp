@@ -17,6 +17,7 @@ StageEnd stage_end_from_string(const std::string& s) {
   if (s == "duration") return StageEnd::Duration;
   if (s == "arrested") return StageEnd::Arrested;
   if (s == "steady") return StageEnd::Steady;
+  if (s == "converged") return StageEnd::Converged;
   throw std::invalid_argument("unknown stage end condition '" + s + "'");
 }
 
@@ -25,6 +26,7 @@ const char* to_string(StageEnd e) {
     case StageEnd::Duration: return "duration";
     case StageEnd::Arrested: return "arrested";
     case StageEnd::Steady: return "steady";
+    case StageEnd::Converged: return "converged";
   }
   return "?";
 }

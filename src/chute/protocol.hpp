@@ -6,7 +6,7 @@
 
 namespace chute {
 
-enum class StageEnd { Duration, Arrested, Steady };
+enum class StageEnd { Duration, Arrested, Steady, Converged };
 
 struct Stage {
   std::string name;

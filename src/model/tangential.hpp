@@ -28,19 +28,25 @@ struct CoulombHistory {
       const double t2 = s.squaredNorm();
       if (t2 > 0.0) s *= std::sqrt(s2 / t2);
     }
-    s += g.vt * g.dt;
+    const Vec3 s_old = s;
+    s += g.vt * g.dt;  // written as before so the trajectory stays bit for bit the same
     const double gt = gamma_t * g.meff;
     Vec3 ft = -k_t * s - gt * g.vt;
     const double limit = mu * std::fabs(fn);
     const double ft2 = ft.squaredNorm();
-    const double e_trial = 0.5 * k_t * s.squaredNorm();
     if (ft2 > limit * limit) {
       // Sliding: scale the force onto the Coulomb limit and re-derive the spring from it.
       out.sliding = true;
       const double scale = limit / std::sqrt(ft2);
       ft *= scale;
       s = (ft + gt * g.vt) * (-1.0 / k_t);
-      out.diss_sliding = e_trial - 0.5 * k_t * s.squaredNorm();
+      // Energy lost to the cap: the spring force's work over the step taken as velocity
+      // Verlet does (mean of the forces at both ends, so exactly zero for a sticking spring),
+      // minus the change of the spring's energy; μ|F_n||v_t| dt in steady sliding. (Counting
+      // the trial spring energy removed instead over-counts by ½ k_t |v_t dt|² per step:
+      // 5-10 % of the friction loss at dt = t_c/25, seen as an energy balance off by that.)
+      out.diss_sliding = 0.5 * k_t * (s_old + s).dot(g.vt) * g.dt -
+                         0.5 * k_t * (s.squaredNorm() - s_old.squaredNorm());
     }
     out.diss_tangential = gt * g.vt.squaredNorm() * g.dt;
     out.elastic += 0.5 * k_t * s.squaredNorm();

@@ -1,0 +1,158 @@
+#include "measure/profile_observer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "io/run_folder.hpp"
+#include "measure/profile_files.hpp"
+
+namespace chute {
+
+ProfileObserver::ProfileObserver(ProfileOptions o, const TimeSeriesObserver* series)
+    : opt_(std::move(o)), series_(series), acc_(chan::count(opt_.sampler.n_hist), opt_.blocks) {
+  theta_deg_ = opt_.est.theta_deg;
+}
+
+void ProfileObserver::observe(const Snapshot& s) {
+  if (!s.measuring) return;
+  theta_deg_ = s.theta_deg;
+  sample_profiles(s, opt_.sampler, sample_);
+  acc_.add(sample_, s.time, s.energy);
+}
+
+ProfileReport ProfileObserver::report_from(std::size_t from, const RegimeVerdict& v, bool steady) const {
+  ProfileReport r;
+  r.verdict = v;
+  const auto& ch = acc_.chunks();
+  if (from >= ch.size()) return r;
+  r.has_data = true;
+  r.from_chunk = from;
+  r.blocks = ch.size() - from;
+  r.from_steady_onset = steady;
+  r.t_start = ch[from].t_first;
+  r.t_end = ch.back().t_last;
+  r.theta_deg = theta_deg_;
+  EstimatorContext ctx = opt_.est;
+  ctx.theta_deg = theta_deg_;
+  ctx.n_hist = opt_.sampler.n_hist;
+  ctx.bins = opt_.sampler.bins;
+  const Estimate e = jackknife(ch, from, [&](const ProfileSums& s) { return flatten(estimate_profiles(s, ctx)); });
+  const ProfileSums all = acc_.total(from);
+  r.samples = all.samples;
+  r.value = estimate_profiles(all, ctx);
+  r.error = unflatten(e.error, r.value);
+  const double dt = r.t_end - r.t_start;
+  if (dt > 0) {
+    const EnergyTally &a = ch[from].tally_first, &b = ch.back().tally_last;
+    const double k = 1.0 / (dt * ctx.area);
+    r.exact_sliding = (b.diss_sliding - a.diss_sliding) * k;
+    r.exact_normal = (b.diss_normal - a.diss_normal) * k;
+    r.exact_tangential = (b.diss_tangential - a.diss_tangential) * k;
+    r.exact_gravity = (b.gravity_work - a.gravity_work) * k;
+  } else {
+    r.exact_sliding = r.exact_normal = r.exact_tangential = r.exact_gravity = NAN;
+  }
+  return r;
+}
+
+ProfileReport ProfileObserver::report() const {
+  RegimeVerdict v;
+  v.regime = Regime::Transient;
+  v.reason = "no time series";
+  v.steady_onset = NAN;
+  if (series_) v = series_->final_verdict();
+  std::size_t from = 0;
+  bool steady = false;
+  const std::size_t n = acc_.chunks().size();
+  if (opt_.wait_steady && v.regime == Regime::Steady && std::isfinite(v.steady_onset)) {
+    from = acc_.first_chunk_from(v.steady_onset);
+    // Keep at least two blocks so that errors exist.
+    if (n >= 2 && from > n - 2) from = n - 2;
+    steady = true;
+  }
+  return report_from(from, v, steady);
+}
+
+bool ProfileObserver::converged() const {
+  if (!(opt_.converge_tol > 0)) return false;
+  if (static_cast<int>(acc_.chunks().size()) < opt_.blocks) return false;
+  RegimeVerdict v;
+  v.steady_onset = NAN;
+  const ProfileReport r = report_from(0, v, false);
+  if (!r.has_data) return false;
+  for (double Derived::*m : {&Derived::phi, &Derived::vx, &Derived::T, &Derived::Zc, &Derived::chi}) {
+    const double val = r.value.der.*m, err = r.error.der.*m;
+    if (!std::isfinite(err) || !(std::fabs(val) > 0) || err > opt_.converge_tol * std::fabs(val)) return false;
+  }
+  return true;
+}
+
+void ProfileObserver::finish(const Snapshot& s, nlohmann::json& summary) {
+  const ProfileReport r = report();
+  add_profile_summary(r, opt_, summary);
+  if (opt_.run_dir.empty()) return;
+  write_text_atomic(opt_.run_dir + "/profiles.csv", profiles_csv(r, opt_.sampler.bins));
+  write_profiles_h5(opt_.run_dir + "/profiles.h5", r, opt_, series_ ? &series_->series() : nullptr, s.z_base);
+}
+
+void ProfileObserver::save(Archive& a) const {
+  acc_.save(a, "");
+  a.put("theta_deg", {theta_deg_});
+}
+
+void ProfileObserver::load(const Archive& a) {
+  acc_.load(a, "");
+  const auto th = a.get("theta_deg");
+  if (th.size() != 1) throw std::runtime_error("profile checkpoint: bad theta_deg");
+  theta_deg_ = th[0];
+}
+
+namespace {
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
+void add_profile_summary(const ProfileReport& r, const ProfileOptions& o, nlohmann::json& sum) {
+  sum["H_nominal"] = o.est.h_nominal;
+  sum["averaging_window"] = {{"t_start", r.has_data ? num(r.t_start) : nullptr},
+                             {"t_end", r.has_data ? num(r.t_end) : nullptr},
+                             {"samples", r.samples},
+                             {"blocks", r.blocks},
+                             {"from_steady_onset", r.from_steady_onset}};
+  if (!r.has_data) return;
+  const Derived &d = r.value.der, &e = r.error.der;
+  sum["averages"] = {{"phi", num(d.phi)}, {"vx", num(d.vx)}, {"T", num(d.T)},
+                     {"Zc", num(d.Zc)},   {"chi", num(d.chi)}, {"zeta", num(d.zeta)}};
+  sum["averages_err"] = {{"phi", num(e.phi)}, {"vx", num(e.vx)}, {"T", num(e.T)},
+                         {"Zc", num(e.Zc)},   {"chi", num(e.chi)}, {"zeta", num(e.zeta)}};
+  sum["bagnold"] = {{"A", num(d.bagnold_A)}, {"r2", num(d.bagnold_r2)}, {"A_err", num(e.bagnold_A)},
+                    {"H", num(d.bagnold_H)}, {"H_source", o.est.bagnold_nominal ? "nominal" : "measured"}};
+  sum["H_measured"] = num(d.H_measured);
+  sum["H_measured_err"] = num(e.H_measured);
+  sum["phi_bulk"] = num(d.phi_bulk);
+  sum["T_max_z"] = num(d.T_max_z);
+  sum["T_max_z_err"] = num(e.T_max_z);
+  sum["dissipation"] = {
+      {"sliding", num(d.diss_sliding)},
+      {"normal", num(d.diss_normal)},
+      {"tangential", num(d.diss_tangential)},
+      {"gravity_power", num(d.gravity_power)},
+      {"residual", num(d.residual)},
+      {"residual_rel", num(d.residual_rel)},
+      {"gravity_power_direct", num(d.gravity_power_direct)},
+      {"errors", {{"sliding", num(e.diss_sliding)}, {"normal", num(e.diss_normal)},
+                  {"tangential", num(e.diss_tangential)}, {"gravity_power", num(e.gravity_power)},
+                  {"residual", num(e.residual)}}},
+      {"exact", {{"sliding", num(r.exact_sliding)}, {"normal", num(r.exact_normal)},
+                 {"tangential", num(r.exact_tangential)}, {"gravity_work_rate", num(r.exact_gravity)}}},
+      {"unit", "m g^(3/2) d^(-3/2) (power per unit base area)"}};
+  sum["rheology"] = {{"mu_eff", num(d.mu_eff)},
+                     {"tan_theta", std::tan(r.theta_deg * M_PI / 180.0)},
+                     {"mu_eff_err", num(e.mu_eff)},
+                     {"I_bulk", num(d.I_bulk)},
+                     {"I_bulk_err", num(e.I_bulk)},
+                     {"chi_I_exponent", num(d.chi_I_exponent)},
+                     {"chi_I_exponent_err", num(e.chi_I_exponent)},
+                     {"bulk", {num(d.z_bulk_lo), num(d.z_bulk_hi)}}};
+}
+
+}  // namespace chute

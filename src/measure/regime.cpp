@@ -1,0 +1,132 @@
+#include "measure/regime.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace chute {
+
+const char* to_string(Regime r) {
+  switch (r) {
+    case Regime::Arrested: return "arrested";
+    case Regime::Steady: return "steady";
+    case Regime::Accelerating: return "accelerating";
+    case Regime::Transient: return "transient";
+  }
+  return "?";
+}
+
+Drift halves_drift(const std::vector<double>& t, const std::vector<double>& ke,
+                   const std::vector<double>& vx, double a, double b, double v_floor) {
+  const double mid = 0.5 * (a + b);
+  double s1v = 0, s2v = 0, s1k = 0, s2k = 0;
+  int n1 = 0, n2 = 0;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    if (t[r] < a || t[r] > b || !std::isfinite(vx[r]) || !std::isfinite(ke[r])) continue;
+    if (t[r] < mid) {
+      s1v += vx[r];
+      s1k += ke[r];
+      ++n1;
+    } else {
+      s2v += vx[r];
+      s2k += ke[r];
+      ++n2;
+    }
+  }
+  Drift d;
+  d.samples = n1 + n2;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (n1 == 0 || n2 == 0) {
+    d.vx = d.ke = d.vx_mean = d.ke_mean = nan;
+    return d;
+  }
+  d.ke_first = s1k / n1;
+  d.ke_second = s2k / n2;
+  d.vx_mean = (s1v + s2v) / (n1 + n2);
+  d.ke_mean = (s1k + s2k) / (n1 + n2);
+  d.vx = (s2v / n2 - s1v / n1) / std::max(std::fabs(d.vx_mean), v_floor);
+  d.ke = d.ke_mean > 0 ? (s2k / n2 - s1k / n1) / d.ke_mean : 0.0;
+  return d;
+}
+
+RegimeVerdict classify_regime(const std::vector<double>& t, const std::vector<double>& ke,
+                              const std::vector<double>& vx, double t_from, double t_to,
+                              const RegimeParams& p) {
+  RegimeVerdict v;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  v.t_from = t_from;
+  v.t_to = t_to;
+  v.steady_onset = nan;
+  v.window = std::min(p.window, t_to - t_from);
+  const double a = t_to - v.window;
+  // Velocities below the scale of the arrest threshold are not divided by.
+  const double v_floor = std::sqrt(2.0 * p.ke_arrest);
+  const Drift d = halves_drift(t, ke, vx, a, t_to, v_floor);
+  v.samples = d.samples;
+  v.drift_vx = d.vx;
+  v.drift_ke = d.ke;
+  v.vx_mean = d.vx_mean;
+  v.ke_mean = d.ke_mean;
+  char buf[200];
+
+  // Arrest: the last arrest_time (at least two samples) entirely below the threshold.
+  int tail = 0;
+  bool below = true;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    if (t[r] < t_to - p.arrest_time || t[r] > t_to || t[r] < t_from) continue;
+    ++tail;
+    if (!(ke[r] <= p.ke_arrest)) below = false;
+  }
+  if (tail >= 2 && below && t_to - t_from >= p.arrest_time) {
+    v.regime = Regime::Arrested;
+    std::snprintf(buf, sizeof buf, "kinetic energy per grain below %g for the last %g time units",
+                  p.ke_arrest, p.arrest_time);
+    v.reason = buf;
+    return v;
+  }
+  if (d.samples < 4) {
+    v.regime = Regime::Transient;
+    v.reason = "too few samples to judge";
+    return v;
+  }
+  const double k1 = d.ke_first, k2 = d.ke_second;
+  if (k2 * p.decay_factor <= k1) {
+    v.regime = Regime::Arrested;
+    std::snprintf(buf, sizeof buf, "kinetic energy fell by a factor %.3g (>= %g) over the window",
+                  k1 / std::max(k2, 1e-300), p.decay_factor);
+    v.reason = buf;
+    return v;
+  }
+  if (d.vx > p.drift_tol && d.ke > 0) {
+    v.regime = Regime::Accelerating;
+    std::snprintf(buf, sizeof buf, "V_x grew by %.3g%% between the halves of the last %g time units (tolerance %g%%)",
+                  100 * d.vx, v.window, 100 * p.drift_tol);
+    v.reason = buf;
+    return v;
+  }
+  if (std::fabs(d.vx) <= p.drift_tol && std::fabs(d.ke) <= p.ke_drift_tol) {
+    v.regime = Regime::Steady;
+    std::snprintf(buf, sizeof buf, "V_x changed by %.3g%% and KE by %.3g%% between the halves of the last %g time units",
+                  100 * d.vx, 100 * d.ke, v.window);
+    v.reason = buf;
+    // Steady onset: the earliest start from which the whole remainder passes the same test.
+    const double step = std::max(1e-9, p.onset_step * p.window);
+    for (double t0 = t_from; t0 <= a + 1e-9; t0 += step) {
+      const Drift r = halves_drift(t, ke, vx, t0, t_to, v_floor);
+      if (r.samples >= 4 && std::fabs(r.vx) <= p.drift_tol && std::fabs(r.ke) <= p.ke_drift_tol) {
+        v.steady_onset = t0;
+        break;
+      }
+    }
+    if (!std::isfinite(v.steady_onset)) v.steady_onset = a;
+    return v;
+  }
+  v.regime = Regime::Transient;
+  std::snprintf(buf, sizeof buf, "neither steady nor accelerating: V_x changed by %.3g%%, KE by %.3g%% over the last %g time units",
+                100 * d.vx, 100 * d.ke, v.window);
+  v.reason = buf;
+  return v;
+}
+
+}  // namespace chute

@@ -1,0 +1,131 @@
+#include "measure/timeseries_observer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "io/run_folder.hpp"
+
+namespace chute {
+
+nlohmann::json verdict_json(const RegimeVerdict& v) {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"regime", to_string(v.regime)}, {"reason", v.reason},     {"t_from", num(v.t_from)},
+          {"t_to", num(v.t_to)},           {"window", num(v.window)}, {"drift_vx", num(v.drift_vx)},
+          {"drift_ke", num(v.drift_ke)},   {"vx_mean", num(v.vx_mean)}, {"ke_mean", num(v.ke_mean)},
+          {"steady_onset", num(v.steady_onset)}, {"samples", v.samples}};
+}
+
+void TimeSeriesObserver::stage_begin(const Snapshot& s) {
+  const bool same = resumed_ && series_.size() && series_.stage_names[series_.stage.back()] == s.stage;
+  resumed_ = false;
+  if (!same) stage_start_ = s.time;
+}
+
+RegimeVerdict TimeSeriesObserver::final_verdict() const {
+  const auto& s = series_;
+  double a = NAN, b = NAN;
+  for (std::size_t r = 0; r < s.size(); ++r)
+    if (s.measuring[r]) {
+      if (!std::isfinite(a)) a = s.t[r];
+      b = s.t[r];
+    }
+  if (!std::isfinite(a)) {
+    a = stage_start_;
+    b = s.size() ? s.t.back() : stage_start_;
+  }
+  return classify_regime(s.t, s.ke, s.vx_mean, a, b, opt_.regime);
+}
+
+RegimeVerdict TimeSeriesObserver::stage_verdict(double now) const {
+  return classify_regime(series_.t, series_.ke, series_.vx_mean, stage_start_, now, opt_.regime);
+}
+
+bool TimeSeriesObserver::arrested_now(double now) const {
+  return stage_verdict(now).regime == Regime::Arrested;
+}
+
+bool TimeSeriesObserver::steady_now(double now) const {
+  if (now - stage_start_ < opt_.regime.window) return false;
+  return stage_verdict(now).regime == Regime::Steady;
+}
+
+void TimeSeriesObserver::finish(const Snapshot&, nlohmann::json& summary) {
+  const RegimeVerdict v = final_verdict();
+  summary["regime"] = to_string(v.regime);
+  summary["regime_detail"] = verdict_json(v);
+  if (!opt_.run_dir.empty()) write_text_atomic(opt_.run_dir + "/timeseries.csv", series_.csv());
+}
+
+std::vector<double> encode_strings(const std::vector<std::string>& s) {
+  std::vector<double> v;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (k) v.push_back('\n');
+    for (unsigned char c : s[k]) v.push_back(c);
+  }
+  return v;
+}
+
+std::vector<std::string> decode_strings(const std::vector<double>& v) {
+  std::vector<std::string> out(1);
+  for (double c : v) {
+    if (c == '\n') out.emplace_back();
+    else out.back() += static_cast<char>(static_cast<unsigned char>(c));
+  }
+  if (v.empty()) out.clear();
+  return out;
+}
+
+void TimeSeriesObserver::save(Archive& a) const {
+  const auto& s = series_;
+  a.put("t", s.t);
+  a.put("theta", s.theta);
+  a.put("ke", s.ke);
+  a.put("ke_rot", s.ke_rot);
+  a.put("vx_mean", s.vx_mean);
+  a.put("z_com", s.z_com);
+  a.put("zc", s.zc);
+  a.put("chi", s.chi);
+  a.put("e_elastic", s.e_elastic);
+  a.put("w_gravity", s.w_gravity);
+  a.put("e_dissipated", s.e_dissipated);
+  a.put("stage", std::vector<double>(s.stage.begin(), s.stage.end()));
+  a.put("measuring", std::vector<double>(s.measuring.begin(), s.measuring.end()));
+  a.put("stage_names", encode_strings(s.stage_names));
+  a.put("stage_start", {stage_start_});
+}
+
+void TimeSeriesObserver::load(const Archive& a) {
+  TimeSeries s;
+  s.t = a.get("t");
+  const std::size_t n = s.t.size();
+  auto col = [&](const char* name) {
+    auto v = a.get(name);
+    if (v.size() != n)
+      throw std::runtime_error(std::string("time series checkpoint: column ") + name + " has " +
+                               std::to_string(v.size()) + " rows, expected " + std::to_string(n));
+    return v;
+  };
+  s.theta = col("theta");
+  s.ke = col("ke");
+  s.ke_rot = col("ke_rot");
+  s.vx_mean = col("vx_mean");
+  s.z_com = col("z_com");
+  s.zc = col("zc");
+  s.chi = col("chi");
+  s.e_elastic = col("e_elastic");
+  s.w_gravity = col("w_gravity");
+  s.e_dissipated = col("e_dissipated");
+  for (double x : col("stage")) s.stage.push_back(static_cast<std::int32_t>(x));
+  for (double x : col("measuring")) s.measuring.push_back(x != 0 ? 1 : 0);
+  s.stage_names = decode_strings(a.get("stage_names"));
+  for (auto k : s.stage)
+    if (k < 0 || k >= static_cast<std::int32_t>(s.stage_names.size()))
+      throw std::runtime_error("time series checkpoint: stage index out of range");
+  const auto st = a.get("stage_start");
+  if (st.size() != 1) throw std::runtime_error("time series checkpoint: bad stage_start");
+  stage_start_ = st[0];
+  series_ = std::move(s);
+  resumed_ = true;
+}
+
+}  // namespace chute

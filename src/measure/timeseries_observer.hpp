@@ -1,0 +1,53 @@
+#pragma once
+// Records the time series over the whole run (every stage), judges the flow regime from it
+// (for stage end conditions and for the run's summary) and writes timeseries.csv.
+#include <string>
+
+#include "measure/observer.hpp"
+#include "measure/regime.hpp"
+#include "measure/timeseries.hpp"
+
+namespace chute {
+
+struct TimeSeriesOptions {
+  std::int64_t interval = 1;  // steps
+  RegimeParams regime;
+  std::string run_dir;        // "" = write no files
+};
+
+class TimeSeriesObserver : public Observer {
+ public:
+  explicit TimeSeriesObserver(TimeSeriesOptions o) : opt_(std::move(o)) {}
+  const char* name() const override { return "timeseries"; }
+  std::int64_t interval() const override { return opt_.interval; }
+  bool needs_contacts() const override { return true; }  // for the Z and χ columns
+  void observe(const Snapshot& s) override { series_.append(s); }
+  void stage_begin(const Snapshot& s) override;
+  void finish(const Snapshot& s, nlohmann::json& summary) override;
+  void save(Archive& a) const override;
+  void load(const Archive& a) override;
+
+  const TimeSeries& series() const { return series_; }
+  const RegimeParams& regime_params() const { return opt_.regime; }
+  // The run's regime: over the measuring rows, or over the last stage if none measured.
+  RegimeVerdict final_verdict() const;
+  // Over the current stage up to now (stage end conditions).
+  RegimeVerdict stage_verdict(double now) const;
+  bool arrested_now(double now) const;
+  // Steady over a full window inside the current stage.
+  bool steady_now(double now) const;
+
+ private:
+  TimeSeriesOptions opt_;
+  TimeSeries series_;
+  double stage_start_ = 0.0;
+  bool resumed_ = false;  // after load(): the first stage_begin continues the saved stage
+};
+
+nlohmann::json verdict_json(const RegimeVerdict& v);
+
+// Strings through the numeric Archive: one character code per value, names joined by '\n'.
+std::vector<double> encode_strings(const std::vector<std::string>& s);
+std::vector<std::string> decode_strings(const std::vector<double>& v);
+
+}  // namespace chute
