@@ -17,7 +17,6 @@ RegimeParams regime_params(const Scene& s) {
   p.ke_drift_tol = s.num("regime.ke_drift_tol");
   p.ke_arrest = s.num("regime.ke_arrest");
   p.arrest_time = s.num("regime.arrest_time");
-  p.decay_factor = s.num("regime.decay_factor");
   return p;
 }
 

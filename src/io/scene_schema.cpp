@@ -116,11 +116,9 @@ std::vector<KeySpec> make_schema() {
       {"regime.ke_drift_tol", K::Number, "0.06", 0.0, 10.0, "",
        "Steady: relative change of the kinetic energy between the halves at most this"},
       {"regime.ke_arrest", K::Number, "1e-4", 0.0, 1e6, "m g d",
-       "Arrested: kinetic energy per flowing grain below this over the last arrest_time"},
+       "Arrested: mean kinetic energy per flowing grain over the last arrest_time below this"},
       {"regime.arrest_time", K::Number, "2.0", 0.0, 1e6, "sqrt(d/g)",
-       "How long the kinetic energy must stay below ke_arrest"},
-      {"regime.decay_factor", K::Number, "10.0", 1.0, 1e12, "",
-       "Arrested too when the kinetic energy falls by this factor between the window's halves"},
+       "Time over which the kinetic energy is averaged for the arrest test"},
       // ---- output ----
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},

@@ -22,8 +22,9 @@ Drift halves_drift(const std::vector<double>& t, const std::vector<double>& ke,
   const double mid = 0.5 * (a + b);
   double s1v = 0, s2v = 0, s1k = 0, s2k = 0;
   int n1 = 0, n2 = 0;
-  for (std::size_t r = 0; r < t.size(); ++r) {
-    if (t[r] < a || t[r] > b || !std::isfinite(vx[r]) || !std::isfinite(ke[r])) continue;
+  const auto r0 = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), a) - t.begin());
+  for (std::size_t r = r0; r < t.size() && t[r] <= b; ++r) {
+    if (!std::isfinite(vx[r]) || !std::isfinite(ke[r])) continue;
     if (t[r] < mid) {
       s1v += vx[r];
       s1k += ke[r];
@@ -50,6 +51,31 @@ Drift halves_drift(const std::vector<double>& t, const std::vector<double>& ke,
   return d;
 }
 
+namespace {
+bool passes(const Drift& d, const RegimeParams& p) {
+  return d.samples >= 4 && std::fabs(d.vx) <= p.drift_tol && std::fabs(d.ke) <= p.ke_drift_tol;
+}
+
+// Earliest t0 on the grid t_from + k·step from which every window of length w that starts on
+// the grid (and the final trailing window) passes the steady test.
+double steady_onset(const std::vector<double>& t, const std::vector<double>& ke,
+                    const std::vector<double>& vx, double t_from, double t_to, double w,
+                    double step, double v_floor, const RegimeParams& p) {
+  std::vector<double> starts;
+  for (double a = t_from; a < t_to - w - 1e-9; a += step) starts.push_back(a);
+  starts.push_back(t_to - w);
+  std::vector<char> ok(starts.size());
+  for (std::size_t k = 0; k < starts.size(); ++k)
+    ok[k] = passes(halves_drift(t, ke, vx, starts[k], starts[k] + w, v_floor), p);
+  double onset = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = starts.size(); k-- > 0;) {
+    if (!ok[k]) break;
+    onset = starts[k];
+  }
+  return onset;
+}
+}  // namespace
+
 RegimeVerdict classify_regime(const std::vector<double>& t, const std::vector<double>& ke,
                               const std::vector<double>& vx, double t_from, double t_to,
                               const RegimeParams& p) {
@@ -70,32 +96,27 @@ RegimeVerdict classify_regime(const std::vector<double>& t, const std::vector<do
   v.ke_mean = d.ke_mean;
   char buf[200];
 
-  // Arrest: the last arrest_time (at least two samples) entirely below the threshold.
+  // Arrest: the mean kinetic energy over the last arrest_time (at least two samples) below
+  // the threshold. The mean, not every sample: a settled soft pile still rattles now and then.
   int tail = 0;
-  bool below = true;
-  for (std::size_t r = 0; r < t.size(); ++r) {
-    if (t[r] < t_to - p.arrest_time || t[r] > t_to || t[r] < t_from) continue;
-    ++tail;
-    if (!(ke[r] <= p.ke_arrest)) below = false;
-  }
-  if (tail >= 2 && below && t_to - t_from >= p.arrest_time) {
+  double tail_ke = 0;
+  const double t_tail = std::max(t_from, t_to - p.arrest_time);
+  for (auto r = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t_tail) - t.begin());
+       r < t.size() && t[r] <= t_to; ++r)
+    if (std::isfinite(ke[r])) {
+      ++tail;
+      tail_ke += ke[r];
+    }
+  if (tail >= 2 && tail_ke / tail <= p.ke_arrest && t_to - t_from >= p.arrest_time) {
     v.regime = Regime::Arrested;
-    std::snprintf(buf, sizeof buf, "kinetic energy per grain below %g for the last %g time units",
-                  p.ke_arrest, p.arrest_time);
+    std::snprintf(buf, sizeof buf, "mean kinetic energy per grain %.3g below %g over the last %g time units",
+                  tail_ke / tail, p.ke_arrest, p.arrest_time);
     v.reason = buf;
     return v;
   }
   if (d.samples < 4) {
     v.regime = Regime::Transient;
     v.reason = "too few samples to judge";
-    return v;
-  }
-  const double k1 = d.ke_first, k2 = d.ke_second;
-  if (k2 * p.decay_factor <= k1) {
-    v.regime = Regime::Arrested;
-    std::snprintf(buf, sizeof buf, "kinetic energy fell by a factor %.3g (>= %g) over the window",
-                  k1 / std::max(k2, 1e-300), p.decay_factor);
-    v.reason = buf;
     return v;
   }
   if (d.vx > p.drift_tol && d.ke > 0) {
@@ -105,20 +126,14 @@ RegimeVerdict classify_regime(const std::vector<double>& t, const std::vector<do
     v.reason = buf;
     return v;
   }
-  if (std::fabs(d.vx) <= p.drift_tol && std::fabs(d.ke) <= p.ke_drift_tol) {
+  if (passes(d, p)) {
     v.regime = Regime::Steady;
     std::snprintf(buf, sizeof buf, "V_x changed by %.3g%% and KE by %.3g%% between the halves of the last %g time units",
                   100 * d.vx, 100 * d.ke, v.window);
     v.reason = buf;
-    // Steady onset: the earliest start from which the whole remainder passes the same test.
-    const double step = std::max(1e-9, p.onset_step * p.window);
-    for (double t0 = t_from; t0 <= a + 1e-9; t0 += step) {
-      const Drift r = halves_drift(t, ke, vx, t0, t_to, v_floor);
-      if (r.samples >= 4 && std::fabs(r.vx) <= p.drift_tol && std::fabs(r.ke) <= p.ke_drift_tol) {
-        v.steady_onset = t0;
-        break;
-      }
-    }
+    // Steady onset: from there on, every window of the same length is steady too.
+    v.steady_onset = steady_onset(t, ke, vx, t_from, t_to, v.window,
+                                  std::max(1e-9, p.onset_step * v.window), v_floor, p);
     if (!std::isfinite(v.steady_onset)) v.steady_onset = a;
     return v;
   }

@@ -1,14 +1,17 @@
 #pragma once
 // The flow regime from the kinetic-energy and mean-velocity series (scene keys [regime]):
-//   arrested      the kinetic energy per flowing grain stays below ke_arrest over the last
-//                 arrest_time, or falls by decay_factor or more between the two halves of
-//                 the window (no sustained flow);
+//   arrested      the mean kinetic energy per flowing grain over the last arrest_time is
+//                 below ke_arrest (no sustained flow);
 //   accelerating  the mean velocity of the second half of the window exceeds that of the
 //                 first half by more than drift_tol (relative), the kinetic energy growing too;
 //   steady        |relative change of V_x between the halves| <= drift_tol and that of the
 //                 kinetic energy <= ke_drift_tol;
-//   transient     anything else (decelerating towards a steady state, or too few samples).
+//   transient     anything else: decelerating (towards arrest or towards a slower steady
+//                 flow: a decay is not called arrest before the energy is actually gone), or
+//                 too few samples.
 // The window is the last `window` time units of the interval examined (all of it if shorter).
+// In a steady run the steady onset is the earliest time (on a grid of onset_step × window)
+// from which every window of that length passes the steady test.
 #include <string>
 #include <vector>
 
@@ -22,8 +25,7 @@ struct RegimeParams {
   double drift_tol = 0.02;    // relative change of V_x between the window's halves
   double ke_drift_tol = 0.06; // same for the kinetic energy (∝ V²)
   double ke_arrest = 1e-4;    // m g d per flowing grain
-  double arrest_time = 2.0;   // sqrt(d/g) below ke_arrest to call the flow arrested
-  double decay_factor = 10.0; // KE falling this much between the halves: arrested
+  double arrest_time = 2.0;   // sqrt(d/g) over which the mean KE must be below ke_arrest
   double onset_step = 0.125;  // steady-onset search step, as a fraction of the window
 };
 
@@ -33,7 +35,7 @@ struct RegimeVerdict {
   double window = 0;            // length of the trailing window used
   double drift_vx = 0, drift_ke = 0;
   double vx_mean = 0, ke_mean = 0;  // over the window
-  double steady_onset = 0;      // earliest time from which the rest is steady (NaN if none)
+  double steady_onset = 0;      // steady runs: start of the steady part (NaN otherwise)
   int samples = 0;
   std::string reason;
 };

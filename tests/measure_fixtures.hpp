@@ -1,0 +1,78 @@
+#pragma once
+// Shared helpers of the measurement tests: hand-built snapshots, and tiny scenes run through
+// the real `chutelab` binary (bases cached in one temporary folder for all tests).
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/snapshot.hpp"
+
+namespace chute::testing {
+
+struct SnapFixture {
+  Grains g;
+  Box box;
+  ModelParams model;
+  EnergyTally energy;
+  std::vector<ContactRecord> contacts;
+  double rho = 6.0 / M_PI;  // unit grains have unit mass
+
+  std::size_t add(double x, double y, double z, double r, bool fixed = false) {
+    return g.add(Vec3(x, y, z), r, rho, fixed);
+  }
+  Snapshot snap(bool with_contacts = false, double t = 0.0, bool measuring = true, double z_base = 0.0,
+                double theta = 0.0) const {
+    return Snapshot{g, box, model, t, 0, theta, "measure", measuring,
+                    with_contacts ? &contacts : nullptr, energy, 0.0, z_base};
+  }
+};
+
+inline std::string temp_dir(const std::string& tag) {
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("chutelab-test-" + tag + "-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+inline std::string shared_cache_dir() {
+  const auto p = std::filesystem::temp_directory_path() / ("chutelab-test-bases-" + std::to_string(::getuid()));
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+// Writes a scene (TOML body) with base.cache_dir set to the shared cache; returns its path.
+inline std::string write_scene(const std::string& dir, const std::string& name, const std::string& body) {
+  const std::string path = dir + "/" + name + ".toml";
+  std::ofstream f(path);
+  f << body << "\n[base]\ncache_dir = \"" << shared_cache_dir() << "\"\n";
+  return path;
+}
+
+// Runs `chutelab ARGS` quietly; returns the exit code.
+inline int run_chutelab(const std::string& args) {
+  const std::string cmd = std::string(CHUTELAB_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+inline nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+// A tiny soft chute for real runs: 6 x 6 d, k_n = 5.6e3 (k0/1000), dt = t_c/25.
+inline std::string tiny_chute(double h, const std::string& rest) {
+  std::ostringstream o;
+  o << "seed = 3\n[box]\nlx = 6.0\nly = 6.0\nh = " << h << "\n[contact]\nk_n = 5.6e3\n[time]\nn_c = 25\n"
+    << rest << "\n";
+  return o.str();
+}
+
+}  // namespace chute::testing
