@@ -43,7 +43,9 @@ class ProfileObserver : public Observer {
   ProfileObserver(ProfileOptions o, const TimeSeriesObserver* series);
   const char* name() const override { return "profiles"; }
   std::int64_t interval() const override { return opt_.interval; }
-  bool needs_contacts() const override { return true; }
+  // Contacts are recorded only in measuring stages (the runner asks before each sample).
+  bool needs_contacts() const override { return in_measuring_stage_; }
+  void stage_begin(const Snapshot& s) override { in_measuring_stage_ = s.measuring; }
   void observe(const Snapshot& s) override;
   void finish(const Snapshot& s, nlohmann::json& summary) override;
   void save(Archive& a) const override;
@@ -62,6 +64,7 @@ class ProfileObserver : public Observer {
   BlockAccumulator acc_;
   ProfileSample sample_;
   double theta_deg_ = 0.0;
+  bool in_measuring_stage_ = true;
 };
 
 // summary.json entries of a report (averages, bagnold, H_measured, T_max_z, dissipation, ...).
