@@ -1,6 +1,9 @@
 #pragma once
 // Shared helpers of the measurement tests: hand-built snapshots, and tiny scenes run through
 // the real `chutelab` binary (bases cached in one temporary folder for all tests).
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -73,6 +76,71 @@ inline std::string tiny_chute(double h, const std::string& rest) {
   o << "seed = 3\n[box]\nlx = 6.0\nly = 6.0\nh = " << h << "\n[contact]\nk_n = 5.6e3\n[time]\nn_c = 25\n"
     << rest << "\n";
   return o.str();
+}
+
+// A run of `scene_body` shared by every test that asks for the same scene with the same
+// binary: run once into a cache folder (under a lock, so parallel tests wait for it), then
+// reused. Returns the run folder ("" if the run failed).
+inline std::string cached_run(const std::string& name, const std::string& scene_body,
+                              const std::string& extra_args = "-j 1") {
+  struct stat st {};
+  ::stat(CHUTELAB_BINARY, &st);
+  const std::string key = scene_body + extra_args + std::to_string(st.st_mtime) + std::to_string(st.st_size);
+  std::ostringstream h;
+  h << std::hex << std::hash<std::string>{}(key);
+  const auto root = std::filesystem::temp_directory_path() / ("chutelab-test-runs-" + std::to_string(::getuid()));
+  std::filesystem::create_directories(root);
+  const std::string dir = (root / (name + "-" + h.str())).string();
+  const int lock = ::open((dir + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  std::string out = dir;
+  if (!std::filesystem::exists(dir + "/summary.json")) {
+    const std::string scene = write_scene(root.string(), name + "-" + h.str(), scene_body);
+    std::error_code ec;
+    std::filesystem::remove_all(dir + ".tmp", ec);
+    if (run_chutelab("run " + scene + " -o " + dir + ".tmp -q " + extra_args) == 0) {
+      std::filesystem::remove_all(dir, ec);
+      std::filesystem::rename(dir + ".tmp", dir);
+    } else {
+      out.clear();
+    }
+  }
+  if (lock >= 0) {
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
+  }
+  return out;
+}
+
+// Columns of a CSV file with a header line, by name (numbers; "nan" gives NaN).
+inline std::vector<std::vector<double>> read_csv_columns(const std::string& path,
+                                                          const std::vector<std::string>& names) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) head.push_back(c);
+  }
+  std::vector<int> idx;
+  for (const auto& n : names) {
+    int k = -1;
+    for (std::size_t q = 0; q < head.size(); ++q)
+      if (head[q] == n) k = static_cast<int>(q);
+    idx.push_back(k);
+  }
+  std::vector<std::vector<double>> cols(names.size());
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    for (std::size_t q = 0; q < names.size(); ++q)
+      cols[q].push_back(idx[q] >= 0 && idx[q] < static_cast<int>(cells.size()) ? std::stod(cells[idx[q]]) : NAN);
+  }
+  return cols;
 }
 
 }  // namespace chute::testing
