@@ -265,6 +265,55 @@ TEST(ProfileObserver, AveragesOnlyMeasuringSamplesAndSurvivesACheckpoint) {
     if (std::isfinite(ea[q]) || std::isfinite(eb[q])) EXPECT_EQ(ea[q], eb[q]) << q;
 }
 
+TEST(ProfileObserver, ConvergesOnceEnoughBlocksHaveSmallErrors) {
+  SnapFixture f = sheared_layers(3, 4, 1.0, 1.0);
+  ProfileOptions o;
+  o.sampler.bins = DepthBins::make(1.0, 0.0);
+  o.sampler.n_hist = 0;
+  o.est = context(f, o.sampler.bins);
+  o.blocks = 4;
+  o.block_samples = 3;  // blocks of at least three samples
+  o.converge_tol = 0.05;
+  f.contacts = {contact(0, 16, 1.0, true), contact(16, 32, 2.0, false)};  // χ, Z_c defined
+  // Feeds 40 noisy samples; returns the first t at which obs says converged (-1: never).
+  auto feed = [&](ProfileObserver& obs) {
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> N(0.0, 1.0);
+    int first = -1;
+    for (int t = 0; t < 40; ++t) {
+      for (std::size_t g = 0; g < f.g.size(); ++g)
+        f.g.v[g] = Vec3(f.g.x[g].z() * (1 + 0.02 * N(rng)), 0.1 * N(rng), 0.1 * N(rng));
+      obs.observe(f.snap(true, t));
+      if (first < 0 && obs.converged()) first = t;
+    }
+    return first;
+  };
+  ProfileObserver obs(o, nullptr);
+  const int first = feed(obs);
+  // Never before 4 blocks (the fourth starts at t = 9, blocks of 3 samples); T, the noisiest
+  // average (2 % error after 40 samples), passes 5 % soon after.
+  EXPECT_GE(first, 9);
+  EXPECT_LE(first, 20);
+  for (double tol : {0.0, 1e-3}) {
+    o.converge_tol = tol;
+    ProfileObserver never(o, nullptr);
+    EXPECT_EQ(feed(never), -1) << tol;
+  }
+}
+
+TEST(ProfileObserver, ConvergedEndWithoutToleranceIsASceneError) {
+  const std::string dir = testing::temp_dir("converge-check");
+  const std::string scene = testing::write_scene(dir, "c", testing::tiny_chute(3.0, R"(
+[[stage]]
+name = "m"
+duration = 10.0
+measure = true
+until = "converged"
+)"));
+  EXPECT_EQ(testing::run_chutelab("check " + scene), 2);
+  EXPECT_EQ(testing::run_chutelab("check " + scene + " --set profiles.converge_tol=0.02"), 0);
+}
+
 TEST(ProfileObserver, CheckpointOfAnotherLayoutIsRefused) {
   ProfileOptions o;
   o.sampler.n_hist = 4;

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <random>
 
+#include <map>
+
 #include "measure/regime.hpp"
+#include "measure/timeseries_observer.hpp"
 #include "measure_fixtures.hpp"
 
 namespace chute {
@@ -136,6 +139,53 @@ enabled = false
   const auto s = testing::read_json(dir + "/run/summary.json");
   EXPECT_EQ(s["regime"], "accelerating") << s["regime_detail"].dump();
   EXPECT_GT(s["regime_detail"]["drift_vx"].get<double>(), 0.05);
+}
+
+}  // namespace
+}  // namespace chute
+
+namespace chute {
+namespace {
+
+struct MemArchive : Archive {
+  std::map<std::string, std::vector<double>> m;
+  void put(const std::string& n, const std::vector<double>& v) override { m[n] = v; }
+  std::vector<double> get(const std::string& n) const override { return m.at(n); }
+  bool has(const std::string& n) const override { return m.count(n) != 0; }
+};
+
+TEST(TimeSeries, CsvColumnsAndCheckpointRoundTrip) {
+  testing::SnapFixture f;
+  f.box = Box{4.0, 4.0};
+  f.add(1, 1, 0.5, 0.5, true);
+  const auto a = f.add(1, 1, 1.4, 0.5);
+  f.g.v[a] = Vec3(2.0, 0, 0);
+  TimeSeriesOptions o;
+  TimeSeriesObserver ts(o);
+  Snapshot s0 = f.snap(false, 0.0, false);
+  s0.stage = "erase, fast";  // a name that needs quoting in CSV
+  ts.stage_begin(s0);
+  ts.observe(s0);
+  f.contacts = {ContactRecord{}};
+  f.contacts[0].i = 1;
+  f.contacts[0].j = 0;
+  f.contacts[0].sliding = 1;
+  Snapshot s1 = f.snap(true, 1.0, true);
+  ts.stage_begin(s1);
+  ts.observe(s1);
+  const std::string csv = ts.series().csv();
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,stage,ke,vx_mean,theta,measuring,ke_rot,z_com,zc,chi,e_elastic,w_gravity,e_dissipated");
+  EXPECT_NE(csv.find("\n0,\"erase, fast\",2,2,0,0,"), std::string::npos);
+  EXPECT_NE(csv.find("\n1,measure,2,2,0,1,0,1.4,1,1,"), std::string::npos);  // ke = ½ m v² = 2
+  MemArchive ar;
+  ts.save(ar);
+  TimeSeriesObserver back(o);
+  back.load(ar);
+  EXPECT_EQ(back.series().csv(), csv);
+  // Resuming inside the "measure" stage keeps its start time (1.0), not the resume time.
+  Snapshot s2 = f.snap(true, 5.0, true);
+  back.stage_begin(s2);
+  EXPECT_EQ(back.stage_verdict(5.0).t_from, 1.0);
 }
 
 }  // namespace

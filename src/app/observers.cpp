@@ -27,6 +27,7 @@ ProfileOptions profile_options(const Scene& s, const ChuteConfig& cfg, std::int6
   o.sampler.n_hist = static_cast<int>(s.integer("profiles.hist_bins"));
   o.sampler.z_max = s.num("profiles.z_max") > 0 ? s.num("profiles.z_max") : 2.0 * cfg.h_nominal + 20.0;
   o.blocks = static_cast<int>(s.integer("profiles.blocks"));
+  o.block_samples = std::max<std::int64_t>(1, std::llround(s.num("profiles.block_time") / (interval * cfg.model.dt)));
   o.wait_steady = s.boolean("profiles.wait_steady");
   o.converge_tol = s.num("profiles.converge_tol");
   EstimatorContext& e = o.est;

@@ -90,6 +90,9 @@ std::vector<KeySpec> make_schema() {
        "Highest height binned (0 = 2 box.h + 20): grains flying higher are left out of the profiles"},
       {"profiles.blocks", K::Integer, "16", 2, 4096, "",
        "Blocks of the jackknife error estimate (between blocks and 2 blocks are kept)"},
+      {"profiles.block_time", K::Number, "2.0", 0.0, 1e6, "sqrt(d/g)",
+       "Shortest block of the error estimate: blocks shorter than the flow's correlation time "
+       "give errors that are too small"},
       {"profiles.wait_steady", K::Bool, "true", 0, 0, "",
        "In a steady run, average only from the steady onset found in the time series"},
       {"profiles.converge_tol", K::Number, "0.0", 0.0, 1.0, "",

@@ -18,8 +18,8 @@ void ProfileSums::add(const ProfileSums& o, double sign) {
   samples += static_cast<std::int64_t>(sign) * o.samples;
 }
 
-BlockAccumulator::BlockAccumulator(int channels, int max_blocks)
-    : channels_(channels), max_blocks_(std::max(2, max_blocks)) {}
+BlockAccumulator::BlockAccumulator(int channels, int max_blocks, std::int64_t first_chunk)
+    : channels_(channels), max_blocks_(std::max(2, max_blocks)), chunk_len_(std::max<std::int64_t>(1, first_chunk)) {}
 
 void BlockAccumulator::add(const ProfileSample& s, double t, const EnergyTally& tally) {
   if (chunks_.empty() || chunks_.back().sums.samples >= chunk_len_) {

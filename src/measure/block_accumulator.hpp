@@ -34,7 +34,8 @@ struct Chunk {
 
 class BlockAccumulator {
  public:
-  BlockAccumulator(int channels = 0, int max_blocks = 16);
+  // first_chunk: samples per chunk before any merging (so blocks span a minimum time).
+  BlockAccumulator(int channels = 0, int max_blocks = 16, std::int64_t first_chunk = 1);
   void add(const ProfileSample& s, double t, const EnergyTally& tally);
 
   std::int64_t samples() const;
@@ -49,7 +50,7 @@ class BlockAccumulator {
  private:
   void merge_pairs();
   int channels_, max_blocks_;
-  std::int64_t chunk_len_ = 1;
+  std::int64_t chunk_len_;
   std::vector<Chunk> chunks_;
 };
 

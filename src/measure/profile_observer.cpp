@@ -9,7 +9,7 @@
 namespace chute {
 
 ProfileObserver::ProfileObserver(ProfileOptions o, const TimeSeriesObserver* series)
-    : opt_(std::move(o)), series_(series), acc_(chan::count(opt_.sampler.n_hist), opt_.blocks) {
+    : opt_(std::move(o)), series_(series), acc_(chan::count(opt_.sampler.n_hist), opt_.blocks, opt_.block_samples) {
   theta_deg_ = opt_.est.theta_deg;
 }
 
