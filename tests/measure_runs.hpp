@@ -24,9 +24,13 @@ measure = true
 }
 
 inline std::string steady_flow_run() {
+  // 216 grains fluctuate: V_x over 10-unit half-windows wanders by ±5 %, so the steady test
+  // is widened to 10 % (the paper-sized defaults are 2 % over 100 units).
   return cached_run("steady-flow", tiny_chute(6.0, R"(
 [regime]
 window = 20.0
+drift_tol = 0.1
+ke_drift_tol = 0.2
 [[stage]]
 name = "relax"
 theta_deg = 28.0

@@ -120,10 +120,24 @@ TEST(DissipationRuns, SteadyFlowEnergyBalanceCloses) {
   EXPECT_NEAR(d["residual"].get<double>(), gp - sum, 1e-9);
   EXPECT_LT(std::fabs(d["residual"].get<double>()), 3 * d["errors"]["residual"].get<double>());
   EXPECT_LT(std::fabs(d["residual_rel"].get<double>()), 0.05);
-  // The engine's exact tallies over the same window balance to 1 %.
+  // The engine's exact tallies over the same window (from the time series, per flowing
+  // grain): gravity work = dissipation + change of kinetic, rotational and elastic energy to
+  // 1 %; and the flow is steady enough that the dissipation rate is the gravity power to 5 %.
   const auto& x = d["exact"];
   const double exact = x["sliding"].get<double>() + x["normal"].get<double>() + x["tangential"].get<double>();
-  EXPECT_NEAR(exact / x["gravity_work_rate"].get<double>(), 1.0, 0.01);
+  EXPECT_NEAR(exact / x["gravity_work_rate"].get<double>(), 1.0, 0.05);
+  const auto ts = testing::read_csv_columns(run + "/timeseries.csv",
+                                            {"t", "ke", "ke_rot", "e_elastic", "w_gravity", "e_dissipated"});
+  const double t0 = s["averaging_window"]["t_start"].get<double>(), t1 = s["averaging_window"]["t_end"].get<double>();
+  std::size_t a = 0, b = 0;
+  for (std::size_t r = 0; r < ts[0].size(); ++r) {
+    if (std::fabs(ts[0][r] - t0) < std::fabs(ts[0][a] - t0)) a = r;
+    if (std::fabs(ts[0][r] - t1) < std::fabs(ts[0][b] - t1)) b = r;
+  }
+  ASSERT_GT(ts[0][b] - ts[0][a], 10.0);
+  const double dW = ts[4][b] - ts[4][a], dD = ts[5][b] - ts[5][a];
+  const double dE = (ts[1][b] + ts[2][b] + ts[3][b]) - (ts[1][a] + ts[2][a] + ts[3][a]);
+  EXPECT_NEAR(dW - dD - dE, 0.0, 0.01 * dW);
   // The sampled sliding dissipation estimates the exact one within 3 of its errors.
   EXPECT_NEAR(d["sliding"].get<double>(), x["sliding"].get<double>(), 3 * d["errors"]["sliding"].get<double>());
   // Gravity power from the profiles (ρ g sin θ ∫ φ V_x dz) and summed grain by grain agree.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "measure/health.hpp"
 #include "measure/profile_observer.hpp"
 #include "measure/timeseries_observer.hpp"
 
@@ -48,13 +49,17 @@ ProfileOptions profile_options(const Scene& s, const ChuteConfig& cfg, std::int6
   e.bagnold_nominal = s.str("profiles.bagnold_height") == "nominal";
   return o;
 }
+
+std::int64_t steps_for(double time_units, double dt) {
+  return std::max<std::int64_t>(1, std::llround(time_units / dt));
+}
 }  // namespace
 
 std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const ChuteConfig& cfg,
                                                       const std::string& run_dir) {
   std::vector<std::unique_ptr<Observer>> obs;
   const double dt = cfg.model.dt;
-  auto steps = [&](double t) { return std::max<std::int64_t>(1, std::llround(t / dt)); };
+  auto steps = [&](double t) { return steps_for(t, dt); };
 
   // ---- time series and profiles (src/measure): the series first, the profiles read it ----
   TimeSeriesOptions to;
@@ -69,6 +74,15 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
     po.run_dir = run_dir;
     obs.push_back(std::make_unique<ProfileObserver>(po, series_ptr));
   }
+
+  // Health checks and the energy balance: always on (a record step every interval).
+  HealthConfig hc;
+  hc.interval = steps_for(scene.num("health.interval"), dt);
+  hc.max_overlap = scene.num("health.max_overlap");
+  hc.overlap_rule = scene.num("health.overlap_rule");
+  hc.below_base = scene.num("health.below_base");
+  hc.max_height = scene.num("health.max_height");
+  obs.push_back(std::make_unique<HealthObserver>(hc));
   return obs;
 }
 
