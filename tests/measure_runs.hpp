@@ -1,7 +1,7 @@
 #pragma once
 // The two real runs the stress and dissipation tests share (each run once per build, see
 // cached_run): a static pile at θ = 15° and a steady flow at θ = 28°, both on the tiny soft
-// chute (6 × 6 d, k_n = k0/1000, dt = t_c/25; about 2 s of one core each).
+// chute (6 × 6 d, k_n = k0/1000, dt = t_c/25; one to two seconds of one core each).
 #include "measure_fixtures.hpp"
 
 namespace chute::testing {
@@ -25,16 +25,21 @@ measure = true
 
 inline std::string steady_flow_run() {
   // 216 grains fluctuate: V_x over 10-unit half-windows wanders by ±5 %, so the steady test
-  // is widened to 10 % (the paper-sized defaults are 2 % over 100 units).
+  // is widened to 10 % (the paper-sized defaults are 2 % over 100 units). The first 40 units
+  // let the flow leave its start-up acceleration behind before the judge may call it steady.
   return cached_run("steady-flow", tiny_chute(6.0, R"(
 [regime]
 window = 20.0
 drift_tol = 0.1
 ke_drift_tol = 0.2
 [[stage]]
+name = "start"
+theta_deg = 28.0
+duration = 40.0
+[[stage]]
 name = "relax"
 theta_deg = 28.0
-duration = 150.0
+duration = 100.0
 until = "steady"
 [[stage]]
 name = "measure"

@@ -59,7 +59,7 @@ TEST(StressRuns, SteadyFlowFrictionIsTanTheta) {
   ASSERT_FALSE(run.empty());
   const auto s = testing::read_json(run + "/summary.json");
   ASSERT_EQ(s["regime"], "steady") << s["regime_detail"].dump();
-  EXPECT_EQ(s["stages"][0]["ended_by"], "steady");  // the "steady" judge ended the relaxation
+  EXPECT_EQ(s["stages"][1]["ended_by"], "steady");  // the "steady" judge ended the relaxation
   const double mu = s["rheology"]["mu_eff"].get<double>(), err = s["rheology"]["mu_eff_err"].get<double>();
   EXPECT_LT(err, 0.03);
   EXPECT_NEAR(mu, std::tan(28.0 * M_PI / 180.0), 3 * err);
