@@ -7,6 +7,7 @@ namespace chute {
 
 void add_run_commands(CLI::App& app);   // run, check, demo
 void add_keys_command(CLI::App& app);   // keys
+void add_sweep_command(CLI::App& app);  // sweep
 
 // Folder of the ready scenes (next to the executable's source tree or installed).
 std::string scenes_dir();
