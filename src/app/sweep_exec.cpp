@@ -73,6 +73,12 @@ PointResult result_of(const std::string& run_dir, int wait_status) {
   std::string said = last_error_line(run_dir + "/run.log");
   if (WIFSIGNALED(wait_status)) {
     r.exit_code = 128 + WTERMSIG(wait_status);
+    if (g_stop.load() && (WTERMSIG(wait_status) == SIGTERM || WTERMSIG(wait_status) == SIGINT)) {
+      // Stopped before it could take the signal itself (it had not started stepping).
+      r.status = "interrupted";
+      r.error = "interrupted before it started (rerun the sweep to run it)";
+      return r;
+    }
     r.status = "failed";
     r.error = std::string("killed by signal ") + std::to_string(WTERMSIG(wait_status)) + " (" +
               strsignal(WTERMSIG(wait_status)) + ")" + (said.empty() ? "" : ": " + said);

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "app/sweep_names.hpp"
@@ -45,7 +46,10 @@ void check_known(const toml::table& t, const std::string& prefix, const std::str
   }
 }
 
+// A scalar as TOML text; floats in their shortest exact form (0.7, not 0.69999999999999996).
 std::string node_text(const toml::node& n) {
+  if (n.is_floating_point() && std::isfinite(n.as_floating_point()->get()))
+    return nlohmann::json(n.as_floating_point()->get()).dump();
   std::ostringstream o;
   n.visit([&](auto&& v) { o << v; });
   return o.str();
