@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "app/sweep_mpi.hpp"
+#include "app/sweep_plan.hpp"
 #include "app/sweep_spec.hpp"
 #include "app/sweep_table.hpp"
 
@@ -269,6 +270,30 @@ TEST(SweepSpec, BadSweepFilesNameTheKeyAndSuggest) {
             std::string::npos);
   EXPECT_NE(error_of("figure = \"none\"").find("base: is missing"), std::string::npos);
   EXPECT_NE(error_of("base = \"nope.toml\"").find("does not exist"), std::string::npos);
+}
+
+TEST(SweepSpec, ThePaperSweepsAreValidAndDocumented) {
+  // Every point of every ready sweep has a valid scene, at each fidelity.
+  const fs::path paper = fs::path(CHUTELAB_SCENES) / "paper";
+  const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 91}, {"profiles_theta.toml", 5},
+                                                     {"profiles_height.toml", 5}, {"profiles_stiffness.toml", 3},
+                                                     {"mu_effect.toml", 27}};
+  Tmp t;
+  for (auto& [file, n] : points)
+    for (const char* fid : {"", "paper", "preview"}) {
+      const SweepSpec s = SweepSpec::from_file((paper / file).string(), fid);
+      EXPECT_EQ(s.points.size(), n) << file;
+      for (auto& p : plan_sweep(s, (t.dir / "none").string(), false, 1))
+        EXPECT_NE(p.action, PointAction::Invalid) << file << " " << fid << ": " << p.error;
+    }
+  const SweepSpec mu = SweepSpec::from_file((paper / "mu_effect.toml").string());
+  EXPECT_EQ(mu.points[0].name, "theta27.5_mu0.1");
+  EXPECT_EQ(mu.plot.select.size(), 1u);
+  const SweepSpec kn = SweepSpec::from_file((paper / "profiles_stiffness.toml").string(), "paper");
+  EXPECT_NE(kn.points[0].sets.back().find("k0-100"), std::string::npos);
+  // docs/sweeps.md lists every key of the sweep file.
+  const std::string doc = read(fs::path(CHUTELAB_SOURCE_DIR) / "docs" / "sweeps.md");
+  for (auto& k : sweep_keys()) EXPECT_NE(doc.find("| `" + k.path + "` |"), std::string::npos) << k.path;
 }
 
 TEST(SweepTable, GathersWhateverResultsEachRunHas) {

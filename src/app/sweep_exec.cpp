@@ -49,13 +49,19 @@ void unregister_pid(pid_t p) {
 
 // The children are plain runs: without the MPI launcher's variables they never take
 // themselves for MPI ranks.
+// OpenMP threads that wait by spinning are ruinous when a sweep's runs share the cores
+// (measured: 2 threads on a loaded 2-core machine, 1 τ of a 3,000-grain flow took 123 s spinning
+// and 4 s passive), so runs wait passively unless the user chose otherwise.
 std::vector<std::string> child_environment() {
   std::vector<std::string> env;
+  bool wait_policy = false;
   for (char** e = environ; e && *e; ++e) {
     const std::string v(*e);
     if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0) continue;
+    wait_policy = wait_policy || v.rfind("OMP_WAIT_POLICY=", 0) == 0;
     env.push_back(v);
   }
+  if (!wait_policy) env.push_back("OMP_WAIT_POLICY=PASSIVE");
   return env;
 }
 

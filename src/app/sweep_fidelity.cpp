@@ -18,7 +18,7 @@ struct Preset {
   Fidelity f;
 };
 
-// Why these values: docs/sweeps.md ("Fidelity"). Durations follow /work/shared/reference-runs.md:
+// Why these values: docs/sweeps.md ("Fidelity"). Durations follow the LAMMPS reference runs:
 // after a change of θ or μ the flow relaxes over ~150 τ and averages started before ~500 τ
 // still drift, so averaging starts at 500–700 τ.
 const std::vector<Preset>& presets() {
