@@ -1,5 +1,6 @@
 #include "app/sweep_figures.hpp"
 
+#include "app/sweep_plots.hpp"
 #include "io/run_folder.hpp"
 
 namespace chute {
@@ -65,23 +66,26 @@ std::vector<std::string> make_sweep_figures(const SweepSpec& s, const std::vecto
   const nlohmann::json fig = figure_description(s, results);
   write_text_atomic(out_dir + "/figure.json", fig.dump(2) + "\n");
   written.push_back("figure.json");
+  SweepTable theta_stop, zeta;
   if (s.figure == SweepFigure::PhaseDiagram) {
-    write_text_atomic(out_dir + "/theta_stop.csv", theta_stop_table(s, plans, results).csv());
+    theta_stop = theta_stop_table(s, plans, results);
+    write_text_atomic(out_dir + "/theta_stop.csv", theta_stop.csv());
     written.push_back("theta_stop.csv");
   }
   if (s.figure == SweepFigure::MuEffect) {
-    write_text_atomic(out_dir + "/zeta.csv", zeta_table(s, plans, results).csv());
+    zeta = zeta_table(s, plans, results);
+    write_text_atomic(out_dir + "/zeta.csv", zeta.csv());
     written.push_back("zeta.csv");
   }
   if (s.figure == SweepFigure::None) return written;
 
-  // ---- RENDER HOOK: the one call site of the sweep's plots -------------------------------
-  // When render/ provides the multi-run overlays and the depth-average-vs-parameter panels,
-  // call them here: fig["runs"] (run folders under out_dir, legend labels, which ones the
-  // profile overlays show), fig["x"] / fig["series"], fig["title"] (it carries the fidelity),
-  // the table (table.csv) and, for the figure kinds, theta_stop.csv / zeta.csv; plots go to
-  // out_dir/plots/. Until then the sweep says so and writes the data the plots are drawn from.
-  if (note) *note = "plots not drawn: this build has no sweep plotting (render/); figure.json and the tables hold their data";
+  // ---- RENDER HOOK: the one call site of the sweep's plots (sweep_plots.cpp, render/) ----
+  std::vector<std::string> notes;
+  for (auto& f : draw_sweep_plots(s, fig, theta_stop, zeta, out_dir, &notes)) written.push_back(f);
+  if (note) {
+    note->clear();
+    for (auto& n : notes) *note += (note->empty() ? "" : "; ") + n;
+  }
   return written;
 }
 

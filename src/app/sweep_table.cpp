@@ -95,7 +95,7 @@ std::string SweepTable::cell(std::size_t row, const std::string& name) const {
   return c < 0 || row >= rows.size() || std::size_t(c) >= rows[row].size() ? "" : rows[row][std::size_t(c)];
 }
 
-std::optional<double> summary_number(const nlohmann::json& summary, const std::vector<std::string>& path) {
+std::optional<double> summary_at(const nlohmann::json& summary, const std::vector<std::string>& path) {
   const nlohmann::json* v = &summary;
   for (auto& p : path) {
     if (!v->is_object() || !v->contains(p)) return std::nullopt;
@@ -125,8 +125,8 @@ std::string flow_state(const nlohmann::json& sum) {
   if (sum.contains("stages"))
     for (auto& st : sum["stages"])
       if (st.value("ended_by", "") == "arrested") return "arrested";
-  const auto ke = summary_number(sum, {"final_kinetic_energy"});
-  const auto n = summary_number(sum, {"N_flowing"});
+  const auto ke = summary_at(sum, {"final_kinetic_energy"});
+  const auto n = summary_at(sum, {"N_flowing"});
   if (ke && n && *n > 0) return *ke / *n < kArrestedKineticEnergy ? "arrested" : "flowing";
   return "";
 }
@@ -214,8 +214,8 @@ SweepTable zeta_table(const SweepSpec& s, const std::vector<PointPlan>& plans, c
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (results[i].status != "ok") continue;
     const auto& sum = results[i].summary;
-    zeta[i] = summary_number(sum, {"averages", "zeta"});
-    const auto chi = summary_number(sum, {"averages", "chi"}), zc = summary_number(sum, {"averages", "Zc"});
+    zeta[i] = summary_at(sum, {"averages", "zeta"});
+    const auto chi = summary_at(sum, {"averages", "chi"}), zc = summary_at(sum, {"averages", "Zc"});
     if (!zeta[i] && chi && zc) zeta[i] = *chi * *zc;
     if (zeta[i]) {
       const std::string g = varied_value(s.points[i], s.plot.series);
@@ -228,8 +228,8 @@ SweepTable zeta_table(const SweepSpec& s, const std::vector<PointPlan>& plans, c
     const std::string g = varied_value(s.points[i], s.plot.series);
     auto cell = [](const std::optional<double>& v) { return v ? num(*v) : std::string(); };
     const bool norm = zeta[i] && max_zeta.count(g) && max_zeta[g] > 0;
-    t.rows.push_back({g, varied_value(s.points[i], s.plot.x), cell(summary_number(sum, {"averages", "chi"})),
-                      cell(summary_number(sum, {"averages", "Zc"})), cell(zeta[i]),
+    t.rows.push_back({g, varied_value(s.points[i], s.plot.x), cell(summary_at(sum, {"averages", "chi"})),
+                      cell(summary_at(sum, {"averages", "Zc"})), cell(zeta[i]),
                       norm ? num(*zeta[i] / max_zeta[g]) : "", flow_state(sum), s.fidelity_text()});
   }
   return t;

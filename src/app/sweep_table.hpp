@@ -35,7 +35,7 @@ std::string flow_state(const nlohmann::json& summary);
 
 // A number in the summary at a path ({"averages", "zeta"}); an object there gives its "value"
 // or "mean". Empty when absent.
-std::optional<double> summary_number(const nlohmann::json& summary, const std::vector<std::string>& path);
+std::optional<double> summary_at(const nlohmann::json& summary, const std::vector<std::string>& path);
 
 // Per flow height: the largest arrested angle below the smallest flowing one and their
 // midpoint θ_stop (columns H, theta_arrested_max, theta_flowing_min, theta_stop, runs, fidelity).
