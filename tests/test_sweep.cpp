@@ -328,6 +328,7 @@ values = [20, 21, 22, 23]
   res[3].summary["regime"] = "accelerating";
   res[4].summary["stages"] = {{{"name", "relax"}, {"ended_by", "arrested"}}};
   res[5].summary["final_kinetic_energy"] = 1e-4;  // 1e-6 per grain: arrested
+  res[6].summary["regime"] = "transient";           // not counted for θ_stop
   res[7].status = "failed";
   res[7].error = "exit code 4: health check";
 
@@ -342,7 +343,7 @@ values = [20, 21, 22, 23]
   EXPECT_EQ(tab.cell(1, "flow"), "arrested");
   EXPECT_EQ(tab.cell(4, "flow"), "arrested");
   EXPECT_EQ(tab.cell(5, "flow"), "arrested");
-  EXPECT_EQ(tab.cell(6, "flow"), "flowing");
+  EXPECT_EQ(tab.cell(6, "flow"), "undecided");
   EXPECT_EQ(tab.cell(7, "status"), "failed");
   EXPECT_EQ(tab.cell(7, "error"), "exit code 4: health check");
   EXPECT_EQ(tab.columns.back(), "wall_s");  // the cost last
@@ -355,8 +356,10 @@ values = [20, 21, 22, 23]
   EXPECT_EQ(ts.cell(0, "theta_arrested_max"), "21");
   EXPECT_EQ(ts.cell(0, "theta_flowing_min"), "22");
   EXPECT_EQ(ts.cell(0, "theta_stop"), "21.5");
-  EXPECT_EQ(ts.cell(1, "theta_stop"), "21.5");  // 20, 21 arrested; 22 flows; 23 failed
-  EXPECT_EQ(ts.cell(1, "runs"), "3");
+  EXPECT_EQ(ts.cell(1, "theta_arrested_max"), "21");  // 20, 21 arrested; 22 undecided; 23 failed
+  EXPECT_EQ(ts.cell(1, "theta_flowing_min"), "");
+  EXPECT_EQ(ts.cell(1, "theta_stop"), "");             // no flowing run: above the range
+  EXPECT_EQ(ts.cell(1, "runs"), "2");
 }
 
 TEST(SweepTable, ZetaIsNormalisedWithinEachSeries) {

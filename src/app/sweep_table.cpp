@@ -121,7 +121,9 @@ std::string flow_state(const nlohmann::json& sum) {
           break;
         }
   }
-  if (!verdict.empty()) return verdict == "arrested" ? "arrested" : "flowing";
+  if (verdict == "arrested") return "arrested";
+  if (verdict == "steady" || verdict == "accelerating") return "flowing";
+  if (!verdict.empty()) return "undecided";  // "transient": neither steady nor stopped yet
   if (sum.contains("stages"))
     for (auto& st : sum["stages"])
       if (st.value("ended_by", "") == "arrested") return "arrested";
@@ -186,7 +188,7 @@ SweepTable theta_stop_table(const SweepSpec& s, const std::vector<PointPlan>& pl
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (results[i].status != "ok") continue;
     const std::string f = flow_state(results[i].summary);
-    if (f.empty()) continue;
+    if (f != "arrested" && f != "flowing") continue;
     by_h[plans[i].params.h].emplace_back(plans[i].params.theta_deg, f == "flowing");
   }
   for (auto& [h, runs] : by_h) {

@@ -29,8 +29,9 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
                        const std::vector<PointResult>& results);
 
 // "arrested" or "flowing" from a run's summary: the regime classifier's verdict where the
-// summary has one, else a stage that ended because the flow arrested, else the final kinetic
-// energy per flowing grain. "" without a summary.
+// summary has one ("steady" and "accelerating" flow; "transient" is "undecided"), else a stage
+// that ended because the flow arrested, else the final kinetic energy per flowing grain.
+// "" without a summary.
 std::string flow_state(const nlohmann::json& summary);
 
 // A number in the summary at a path ({"averages", "zeta"}); an object there gives its "value"
