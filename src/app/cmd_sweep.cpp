@@ -203,6 +203,7 @@ int run_sweep(const SweepArgs& a) {
 
   const SweepTable table = build_table(spec, plans, results);
   write_text_atomic(out + "/table.csv", table.csv());
+  if (const std::string cmp = compare_csv(spec, results); !cmp.empty()) write_text_atomic(out + "/compare.csv", cmp);
   std::string note;
   make_sweep_figures(spec, plans, results, out, &note);
   std::size_t ok = 0, failed = 0, interrupted = 0, not_run = 0;

@@ -8,6 +8,13 @@
 
 #include "app/sweep_names.hpp"
 
+// The compare table comes with the profile module (src/measure/run_table); without it a sweep
+// writes its own table only.
+#if __has_include("measure/run_table.hpp")
+#include "measure/run_table.hpp"
+#define CHUTELAB_SWEEP_COMPARE 1
+#endif
+
 namespace chute {
 
 namespace {
@@ -179,6 +186,18 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans, 
     t.rows.push_back(std::move(row));
   }
   return t;
+}
+
+std::string compare_csv(const SweepSpec& s, const std::vector<PointResult>& results) {
+#ifdef CHUTELAB_SWEEP_COMPARE
+  std::vector<std::pair<std::string, nlohmann::json>> runs;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (results[i].summary.is_object()) runs.emplace_back(s.points[i].name, results[i].summary);
+  return runs.empty() ? std::string() : run_table_csv(build_run_table(runs));
+#else
+  (void)s, (void)results;
+  return "";
+#endif
 }
 
 SweepTable theta_stop_table(const SweepSpec& s, const std::vector<PointPlan>& plans, const std::vector<PointResult>& results) {

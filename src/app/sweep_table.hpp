@@ -43,6 +43,10 @@ std::optional<double> summary_at(const nlohmann::json& summary, const std::vecto
 SweepTable theta_stop_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
                             const std::vector<PointResult>& results);
 
+// The `chutelab compare` table (src/measure/run_table) of the runs that have a summary, each
+// labelled by its point: the same columns as `chutelab compare DIR/*/`. "" in a build without it.
+std::string compare_csv(const SweepSpec& s, const std::vector<PointResult>& results);
+
 // ζ = ⟨χ⟩⟨Z_c⟩ per point and ζ/ζ_max within each series (plot.series; plot.x on the x axis).
 SweepTable zeta_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
                       const std::vector<PointResult>& results);
