@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <memory>
@@ -88,6 +89,12 @@ nlohmann::json manifest(const SweepSpec& s, int threads) {
 }
 
 int run_sweep(const SweepArgs& a) {
+  if (!mpi_built())
+    if (const char* r = std::getenv("OMPI_COMM_WORLD_RANK"); r && std::string(r) != "0") {
+      // Under mpirun without MPI support: rank 0 runs the whole sweep locally, the others idle.
+      std::fprintf(stderr, "note: this chutelab is built without MPI; rank %s leaves the sweep to rank 0\n", r);
+      return 0;
+    }
   MpiSession mpi;  // MPI_Init only under mpirun
   const bool root = mpi.rank() == 0;
   SweepSpec spec;
