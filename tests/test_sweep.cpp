@@ -141,6 +141,11 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
                    (t.dir / "mpi").string(), &log), 0) << log;
   EXPECT_NE(log.find("2 MPI ranks"), std::string::npos) << log;
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;  // the second rank took runs
+  // Rank 0 finding nothing to run lets the other ranks go (no hang).
+  write(t.dir / "bad.toml", "base = \"tiny.toml\"\n[[vary]]\nkey = \"contact.mu\"\nvalues = [-1.0]\n");
+  EXPECT_NE(sh("timeout 60 mpirun -n 2 --oversubscribe --allow-run-as-root " + chutelab() + " sweep " +
+                   (t.dir / "bad.toml").string() + " --out " + (t.dir / "bad").string(), &log), 124) << log;
+  EXPECT_NE(log.find("no point has a valid scene"), std::string::npos) << log;
   const auto mpi = read_table(t.dir / "mpi" / "table.csv");
   ASSERT_EQ(mpi.size(), local.size());
   for (std::size_t i = 0; i < local.size(); ++i) {

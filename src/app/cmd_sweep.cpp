@@ -121,6 +121,14 @@ int run_sweep(const SweepArgs& a) {
     if (!a.dry_run) mpi_work(spec, opts);
     return 0;
   }
+  // Until rank 0 coordinates, the other ranks wait for work: any early return releases them.
+  struct Release {
+    int size;
+    bool armed;
+    ~Release() {
+      if (armed) mpi_release_workers(size);
+    }
+  } release{mpi.size(), distributed && !a.dry_run};
   if (mpi.active() && !distributed && !a.quiet) std::printf("note: one MPI rank: running locally\n");
   if (distributed && a.jobs != 1) std::fprintf(stderr, "note: under mpirun each rank runs one point at a time; --jobs is ignored\n");
 
@@ -191,6 +199,7 @@ int run_sweep(const SweepArgs& a) {
   };
 
   if (distributed) {
+    release.armed = false;
     mpi_coordinate(spec, plans, opts, results, done, mpi.size());
   } else {
     ProcessPool pool(spec, opts, std::size_t(at_once));

@@ -165,6 +165,19 @@ void mpi_coordinate(const SweepSpec& s, const std::vector<PointPlan>& plans, con
 #endif
 }
 
+void mpi_release_workers(int world_size) {
+#ifdef CHUTELAB_HAVE_MPI
+  for (int released = 0; released < world_size - 1; ++released) {
+    MPI_Status st;
+    MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st);
+    recv_json(st);  // its "ready"
+    send_task(st.MPI_SOURCE, -1, 0);
+  }
+#else
+  (void)world_size;
+#endif
+}
+
 void mpi_work(const SweepSpec& s, const ExecOptions& o) {
 #ifdef CHUTELAB_HAVE_MPI
   send_result(-1, PointResult{});  // ready

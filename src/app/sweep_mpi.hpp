@@ -35,6 +35,9 @@ using PointDone = std::function<void(std::size_t point)>;
 // Rank 0: distributes the points to run, fills results, calls done(i) as each finishes.
 void mpi_coordinate(const SweepSpec& s, const std::vector<PointPlan>& plans, const ExecOptions& o,
                     std::vector<PointResult>& results, const PointDone& done, int world_size);
+// Rank 0 giving up before it coordinates (nothing to run, folder refused): tells each waiting
+// rank there is no work, so that none waits for ever.
+void mpi_release_workers(int world_size);
 // Other ranks: run what rank 0 hands out until it says stop.
 void mpi_work(const SweepSpec& s, const ExecOptions& o);
 
