@@ -252,7 +252,15 @@ void add_sweep_command(CLI::App& app) {
   c->add_flag("--dry-run,-n", a->dry_run, "Validate every point and print what would run and its cost");
   c->add_flag("--force", a->force, "Rerun every point from scratch, finished ones too");
   c->add_flag("--quiet,-q", a->quiet, "Only failures and the final line");
-  c->callback([a] { std::exit(run_sweep(*a)); });
+  c->callback([a] {
+    int rc = 1;
+    try {
+      rc = run_sweep(*a);
+    } catch (const std::exception& e) {  // a file the sweep itself could not write, ...
+      std::fprintf(stderr, "error: %s\n", e.what());
+    }
+    std::exit(rc);
+  });
 }
 
 }  // namespace chute
