@@ -19,14 +19,17 @@ std::string fmt(double v, const char* f = "%.4g") {
   return b;
 }
 
-// H of a run for the Bagnold line and depth averages: measured, else nominal.
-double run_height(const RunData& r) {
-  for (const char* k : {"bagnold.H", "H_measured", "H_nominal"}) {
+double first_height(const RunData& r, std::initializer_list<const char*> keys) {
+  for (const char* k : keys) {
     const double h = summary_number(r.summary, k);
     if (std::isfinite(h) && h > 0) return h;
   }
   return NAN;
 }
+// H of depth averages and z/H: measured, else nominal (as the measurement's own averages).
+double run_height(const RunData& r) { return first_height(r, {"H_measured", "H_nominal"}); }
+// H of the Bagnold line: the one the fit used, else as above.
+double bagnold_height(const RunData& r) { return first_height(r, {"bagnold.H", "H_measured", "H_nominal"}); }
 
 std::string run_title(const RunData& r) {
   std::string t = r.summary.contains("scene") && r.summary["scene"].is_string() ? r.summary["scene"].get<std::string>() : r.name;
@@ -110,7 +113,7 @@ Figure profiles_figure(const RunData& run) {
     p.curves.push_back(k);
     if (col == "vx") {
       const double A = summary_number(run.summary, "bagnold.A");
-      const double H = run_height(run);
+      const double H = bagnold_height(run);
       if (std::isfinite(A) && std::isfinite(H)) {
         // The paper's Eq. (Bagnold): V_x/√(gd) = A [ H^{3/2} − (H − z)^{3/2} ], z from the base.
         Curve b;
