@@ -84,7 +84,7 @@ std::string quantity_title(const std::string& n) {
       {"vz", "V_z / √(gd)"},    {"T", "T / gd"},       {"Zc", "Z_c"},               {"chi", "χ"},
       {"zeta", "⟨χ⟩⟨Z_c⟩"},     {"theta_deg", "θ (°)"}, {"mu", "μ"},                {"k_n", "k_n (mg/d)"},
       {"H_nominal", "H / d"},   {"H_measured", "H / d (measured)"}, {"e_n", "e_n"}, {"t", "t / √(d/g)"},
-      {"ke", "kinetic energy (mgd)"}, {"vx_mean", "⟨v_x⟩ / √(gd)"}, {"summary.bagnold.A", "A (Bagnold)"},
+      {"ke", "kinetic energy per grain (mgd)"}, {"vx_mean", "⟨v_x⟩ / √(gd)"}, {"summary.bagnold.A", "A (Bagnold)"},
       {"bagnold.A", "A (Bagnold)"}};
   auto it = m.find(n);
   return it == m.end() ? n : it->second;
