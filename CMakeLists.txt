@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint seals
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 RenderingAnnotation
   RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle
@@ -42,7 +43,7 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
 add_library(chutelab_core STATIC ${CORE_SOURCES})
 target_include_directories(chutelab_core PUBLIC src ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(chutelab_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(chutelab_core PUBLIC CHUTELAB_VERSION="${PROJECT_VERSION}"
   CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

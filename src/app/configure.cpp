@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -22,6 +23,51 @@ static std::string fmt(double v) {
   o.precision(6);
   o << v;
   return o.str();
+}
+
+// Bytes one grain costs at run time (arrays, pair list with history, positions at the last
+// build, force buffers): an upper estimate, so only sizes that cannot fit are refused.
+constexpr double kBytesPerGrain = 400.0;
+
+// "More grains than fit": the grain count must fit the 32-bit grain ids, and the grains
+// (flowing + base, or the packing poured to cut the base from, whichever is larger) must fit
+// in this machine's memory.
+static void check_grains_fit(const Scene& s, const ChuteConfig& c) {
+  const double area = c.box.lx * c.box.ly;
+  const double flowing = c.h_nominal * area;
+  const double rho = c.density();
+  const double base = 0.6 * area * (c.base.depth + c.d_max) * rho;
+  const double pour = 0.6 * area * c.base.pack_height * rho + area;
+  const double total = std::max(flowing + base, pour);
+  const double id_limit = 2147483647.0;
+  const double mem = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  const double mem_limit = mem > 0 ? mem / kBytesPerGrain : id_limit;
+  const double limit = std::min(id_limit, mem_limit);
+  if (total <= limit) return;
+  const std::string why = limit == id_limit ? "grain ids are 32-bit"
+                                            : "this machine's " + fmt(mem / 1e9) + " GB of memory at about " +
+                                                  fmt(kBytesPerGrain) + " bytes per grain";
+  const std::string what = "gives about " + fmt(total) + " grains in a " + fmt(c.box.lx) + " x " +
+                           fmt(c.box.ly) + " d box; at most " + fmt(limit) + " fit (" + why + ")";
+  if (flowing + base >= pour) {
+    const double hmax = std::max(0.0, (limit - base) / area);
+    throw SceneError("box.h", "value " + fmt(c.h_nominal) + " " + what + "; allowed: box.h <= " + fmt(hmax) +
+                                  " or a smaller box");
+  }
+  throw SceneError("base.pack_height", "value " + fmt(c.base.pack_height) + " " + what +
+                                           " while pouring the base; allowed: a smaller box or packing");
+}
+
+void check_input_files(const Scene& s) {
+  const std::string init = s.resolve_path(s.str("initial_state"));
+  if (init.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(init, ec))
+    throw SceneError("initial_state", "file '" + init + "' does not exist; allowed: a ChuteLab state file (.h5)");
+  if (!fs::is_regular_file(init, ec))
+    throw SceneError("initial_state", "'" + init + "' is not a regular file; allowed: a ChuteLab state file (.h5)");
+  if (::access(init.c_str(), R_OK) != 0)
+    throw SceneError("initial_state", "file '" + init + "' is not readable");
 }
 
 ChuteConfig chute_config(const Scene& s) {
@@ -78,6 +124,11 @@ ChuteConfig chute_config(const Scene& s) {
     if (s.num(k) < 3.0 * cut)
       throw SceneError(k, "value " + fmt(s.num(k)) + " is smaller than three neighbour cells (3 × (d_max + skin) = " +
                               fmt(3 * cut) + "); allowed: >= " + fmt(3 * cut));
+  check_grains_fit(s, c);
+  const double ck = s.num("checkpoint.interval");
+  if (ck > 0 && ck < m.dt)
+    throw SceneError("checkpoint.interval", "value " + fmt(ck) + " is shorter than one time step (dt = " +
+                                                fmt(m.dt) + "); allowed: 0 (only when interrupted) or >= " + fmt(m.dt));
 
   if (s.stage_count() == 0) {
     c.stages = default_protocol(s.num("protocol.erase_theta_deg"), s.num("protocol.erase_duration"),

@@ -13,6 +13,9 @@ namespace chute {
 
 // Scene → configuration, with the time step derived and checked (SceneError on bad values).
 ChuteConfig chute_config(const Scene& scene);
+// The files a scene names (initial_state) exist and are readable: checked before a run folder
+// is made, so a typo fails at once (SceneError).
+void check_input_files(const Scene& scene);
 
 struct InitialState {
   Grains grains;          // when built or loaded from a data file

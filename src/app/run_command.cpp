@@ -2,7 +2,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,7 @@
 
 #include "app/configure.hpp"
 #include "app/observers.hpp"
+#include "app/run_checkpoints.hpp"
 #include "app/runner.hpp"
 #include "io/run_folder.hpp"
 #include "io/scene.hpp"
@@ -22,7 +25,13 @@ namespace fs = std::filesystem;
 
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+// First SIGINT / SIGTERM: finish the step, checkpoint, exit. A second one: stop at once.
+extern "C" void on_signal(int sig) {
+  if (g_stop.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
 
 nlohmann::json stages_json(const std::vector<Stage>& st, const std::vector<std::string>& ended) {
   auto arr = nlohmann::json::array();
@@ -42,6 +51,7 @@ int check_scene(const std::string& path, const std::vector<std::string>& sets) {
   try {
     Scene s = Scene::from_file(path, sets);
     ChuteConfig c = chute_config(s);
+    check_input_files(s);
     std::printf("%s: valid\n", path.c_str());
     std::printf("  box %.4g x %.4g d, H = %.4g d -> %zu flowing grains on a %.4g d bumpy base\n",
                 c.box.lx, c.box.ly, c.h_nominal, c.flowing_count(), c.base.depth);
@@ -59,51 +69,154 @@ int check_scene(const std::string& path, const std::vector<std::string>& sets) {
   }
 }
 
-int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
+namespace {
+// What a run starts from: a fresh scene, or the checkpoint of an interrupted run.
+struct RunStart {
   Scene scene;
   ChuteConfig cfg;
   std::string dir;
+  int threads = 1;
+  std::unique_ptr<CheckpointReader> checkpoint;  // set when resuming
+};
+
+// Output a run writes at most: final state, keep + 1 checkpoints (one being written).
+std::uint64_t output_estimate(const Scene& s, const ChuteConfig& c) {
+  const double grains = (c.h_nominal + 0.6 * (c.base.depth + c.d_max) * c.density()) * c.box.lx * c.box.ly;
+  const double per_state = 350.0 * grains + 65536.0;  // ~ bytes per grain in a state file
+  return static_cast<std::uint64_t>(per_state * double(s.integer("checkpoint.keep") + 2));
+}
+
+RunStart start_fresh(const RunArgs& a) {
+  RunStart r;
+  if (a.scene.empty()) throw SceneError("", "a scene file is required (or --resume RUN_DIR)");
+  r.scene = Scene::from_file(a.scene, a.sets);
+  r.cfg = chute_config(r.scene);
+  check_input_files(r.scene);
+  r.dir = a.out.empty() ? "runs/" + r.scene.name() : a.out;
+  prepare_run_folder(r.dir, a.force, output_estimate(r.scene, r.cfg));  // refuses to overwrite
+  if (a.force) {  // a forced new run must not leave an old run's checkpoints behind
+    for (const auto& f : list_checkpoints(RunCheckpoints::folder(r.dir))) fs::remove(f);
+    prune_checkpoints(RunCheckpoints::folder(r.dir), 0);
+  }
+  r.threads = resolve_threads(a.threads);
+  return r;
+}
+
+RunStart start_resumed(const RunArgs& a) {
+  RunStart r;
+  if (a.force) throw ResumeError("--resume continues a run folder; --force (start it anew) contradicts it");
+  if (!a.sets.empty() && a.scene.empty())
+    throw ResumeError("--set cannot change the scene of a run being resumed");
+  std::string given;
+  if (!a.scene.empty()) given = Scene::from_file(a.scene, a.sets).resolved_toml();
+  r.dir = a.out;
+  r.checkpoint = open_resume_checkpoint(r.dir, given);
+  const RunRecord& rec = r.checkpoint->run();
+  r.scene = Scene::from_resolved(rec.scene_toml);
+  r.cfg = chute_config(r.scene);
+  if (static_cast<std::size_t>(rec.stage) >= r.cfg.stages.size())
+    throw ResumeError("checkpoint '" + r.checkpoint->path() + "' refused: its stage " + std::to_string(rec.stage) +
+                      " is past the scene's " + std::to_string(r.cfg.stages.size()) + " stages");
+  if (std::fabs(rec.box.lx - r.cfg.box.lx) > 0 || std::fabs(rec.box.ly - r.cfg.box.ly) > 0 ||
+      rec.seed != r.cfg.seed)
+    throw ResumeError("checkpoint '" + r.checkpoint->path() + "' refused: its box or seed differs from its scene's");
+  check_output_space(r.dir, output_estimate(r.scene, r.cfg));
+  r.threads = a.threads > 0 ? a.threads : static_cast<int>(rec.threads);
+  if (r.threads != rec.threads)
+    std::fprintf(stderr,
+                 "warning: resuming with %d threads, the run used %lld: it continues correctly but not bit "
+                 "for bit like the uninterrupted run\n",
+                 r.threads, static_cast<long long>(rec.threads));
+  return r;
+}
+}  // namespace
+
+int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
+  RunStart rs;
   try {
-    scene = Scene::from_file(a.scene, a.sets);
-    cfg = chute_config(scene);
-    dir = a.out.empty() ? "runs/" + scene.name() : a.out;
-    prepare_run_folder(dir, a.force);  // refuses to overwrite; checks it is writable
+    rs = a.resume ? start_resumed(a) : start_fresh(a);
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const RunFolderError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const ResumeError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
   }
-  const int threads = resolve_threads(a.threads);
+  const Scene& scene = rs.scene;
+  const ChuteConfig& cfg = rs.cfg;
+  const std::string& dir = rs.dir;
+  const int threads = rs.threads;
   auto log = [&](const std::string& m) {
     if (!a.quiet) std::printf("%s\n", m.c_str());
     std::fflush(stdout);
   };
   try {
-    write_text_atomic(dir + "/scene.toml", scene.resolved_toml());
-    InitialState init = prepare_initial_state(scene, cfg, threads, log);
     EngineOptions eo;
     eo.threads = threads;
     eo.neighbor = cfg.neighbor;
     std::unique_ptr<Engine> engine;
-    if (init.state) engine = std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo);
-    else engine = std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
-    engine->set_z_base(init.z_base);
-    log("run " + scene.name() + ": " + std::to_string(init.n_flowing) + " flowing + " +
-        std::to_string(init.n_base) + " base grains, dt = " + std::to_string(cfg.model.dt) + ", " +
-        std::to_string(threads) + " thread(s) -> " + dir);
+    RunRecord record;  // the run's facts for checkpoints and summary.json
+    record.scene_toml = scene.resolved_toml();
+    record.seed = cfg.seed;
+    record.threads = threads;
+    record.box = cfg.box;
+    if (rs.checkpoint) {
+      const RunRecord& old = rs.checkpoint->run();
+      record.z_base = old.z_base;
+      record.base_source = old.base_source;
+      record.base_build_s = old.base_build_s;
+      record.resumes = old.resumes + 1;
+      engine = std::make_unique<Engine>(std::move(rs.checkpoint->state()), cfg.box, cfg.model, eo);
+    } else {
+      write_text_atomic(dir + "/scene.toml", record.scene_toml);
+      InitialState init = prepare_initial_state(scene, cfg, threads, log);
+      record.z_base = init.z_base;
+      record.base_source = init.base_source;
+      record.base_build_s = init.base_build_s;
+      if (init.state) engine = std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo);
+      else engine = std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
+    }
+    engine->set_z_base(record.z_base);
+    const std::size_t n_base = engine->grains().count_fixed();
+    const std::size_t n_flowing = engine->grains().size() - n_base;
 
     Progress progress(scene.num("output.progress_interval"), a.quiet);
     Runner runner(*engine, cfg.stages, &progress);
     auto observers = make_observers(scene, cfg, dir);
-    for (auto& o : observers) runner.add(o.get());
+    std::vector<Observer*> obs;
+    std::vector<const Observer*> cobs;
+    for (auto& o : observers) {
+      runner.add(o.get());
+      obs.push_back(o.get());
+      cobs.push_back(o.get());
+    }
+    if (rs.checkpoint) {
+      rs.checkpoint->load_all(obs);  // CheckpointError: bad input, nothing written yet
+      const RunRecord& old = rs.checkpoint->run();
+      runner.set_position({static_cast<std::size_t>(old.stage), old.stage_start_step, old.stage_end});
+      log("resuming " + dir + " from " + rs.checkpoint->path() + " (t = " + std::to_string(engine->time()) +
+          ", step " + std::to_string(engine->step()) + ")");
+      rs.checkpoint.reset();  // closes the file: pruning may delete it
+    }
+    log("run " + scene.name() + ": " + std::to_string(n_flowing) + " flowing + " + std::to_string(n_base) +
+        " base grains, dt = " + std::to_string(cfg.model.dt) + ", " + std::to_string(threads) +
+        " thread(s) -> " + dir);
     runner.set_judge(
-        [n = double(init.n_flowing)](const Stage& st, const Snapshot& s) {
+        [n = double(n_flowing)](const Stage& st, const Snapshot& s) {
           // Without the regime classifier, "arrested" means negligible kinetic energy.
           return st.until == StageEnd::Arrested && n > 0 && kinetic_energy(s.grains) / n < 1e-5;
         },
         1.0);
+    RunCheckpoints checkpoints(dir, static_cast<std::size_t>(scene.integer("checkpoint.keep")), record, *engine, cobs);
+    const double ck_dt = scene.num("checkpoint.interval");
+    runner.set_checkpoint([&](const RunnerPosition& p) { checkpoints.write(p); },
+                          ck_dt > 0 ? std::max<std::int64_t>(1, std::llround(ck_dt / cfg.model.dt)) : 0);
 
     g_stop = false;
     auto old_int = std::signal(SIGINT, on_signal);
@@ -117,8 +230,8 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     sum["scene"] = scene.name();
     sum["seed"] = cfg.seed;
     sum["threads"] = threads;
-    sum["N_flowing"] = init.n_flowing;
-    sum["N_base"] = init.n_base;
+    sum["N_flowing"] = n_flowing;
+    sum["N_base"] = n_base;
     sum["H_nominal"] = cfg.h_nominal;
     sum["box"] = {{"lx", cfg.box.lx}, {"ly", cfg.box.ly}};
     sum["theta_deg"] = engine->theta_deg();
@@ -129,36 +242,51 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     sum["damping"] = to_string(cfg.model.damping);
     sum["dt"] = cfg.model.dt;
     sum["t_contact"] = cfg.t_contact;
-    sum["z_base"] = init.z_base;
-    sum["base_source"] = init.base_source;
-    sum["base_build_s"] = init.base_build_s;
+    sum["z_base"] = record.z_base;
+    sum["base_source"] = record.base_source;
+    sum["base_build_s"] = record.base_build_s;
     sum["stages"] = stages_json(cfg.stages, outcome.stage_end);
     sum["time"] = engine->time();
     sum["steps"] = engine->step();
     sum["neighbor_builds"] = engine->neighbor_builds();
     sum["memory_bytes_per_grain"] = double(engine->memory_bytes()) / double(engine->grains().size());
-    sum["wall_s"] = outcome.wall_s;
+    sum["wall_s"] = outcome.wall_s;  // of this process (since the resume, when resumed)
     sum["particle_steps_per_s"] = outcome.particle_steps_per_s;
     sum["final_kinetic_energy"] = kinetic_energy(engine->grains());
     sum["final_rotational_energy"] = rotational_energy(engine->grains());
     sum["interrupted"] = outcome.interrupted;
+    sum["resumes"] = record.resumes;
+    if (outcome.interrupted) {
+      // No final outputs: the checkpoint holds the run, `--resume` finishes it.
+      write_text_atomic(dir + "/summary.json", sum.dump(2) + "\n");
+      if (checkpoints.last_step() != engine->step()) {
+        std::fprintf(stderr, "error: interrupted at t = %.3f, but the checkpoint could not be written\n",
+                     engine->time());
+        return 1;
+      }
+      std::fprintf(stderr,
+                   "interrupted at t = %.3f (step %lld); checkpoint written to %s\n"
+                   "continue with: chutelab run --resume %s\n",
+                   engine->time(), static_cast<long long>(engine->step()), checkpoints.last_file().c_str(),
+                   dir.c_str());
+      return 3;
+    }
     {
       const Snapshot s = runner.snapshot();
       for (auto& o : observers) o->finish(s, sum);
     }
     if (scene.boolean("output.final_state"))
       write_state_atomic(dir + "/final_state.h5", engine->state(),
-                         StateMeta{cfg.box, init.z_base, scene.resolved_toml()});
+                         StateMeta{cfg.box, record.z_base, scene.resolved_toml()});
     write_text_atomic(dir + "/summary.json", sum.dump(2) + "\n");
     if (summary_out) *summary_out = sum;
-    if (outcome.interrupted) {
-      std::fprintf(stderr, "interrupted at t = %.3f; state saved in %s\n", engine->time(), dir.c_str());
-      return 3;
-    }
     log("done in " + std::to_string(outcome.wall_s) + " s (" +
         std::to_string(outcome.particle_steps_per_s / 1e6) + " M particle-steps/s); results in " + dir);
     return 0;
   } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const CheckpointError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -11,11 +11,11 @@ namespace chute {
 struct RunArgs {
   std::string scene;                 // path to the scene file
   std::vector<std::string> sets;     // --set key=value
-  std::string out;                   // run folder ("" = runs/<scene name>)
+  std::string out;                   // run folder ("" = runs/<scene name>); with resume: the one to continue
   int threads = 0;                   // 0 = all cores
   bool force = false;                // overwrite an existing run folder
   bool quiet = false;                // no progress output
-  bool resume = false;               // continue the run folder's last checkpoint
+  bool resume = false;               // continue the run folder `out` from its newest checkpoint
 };
 
 // Returns the process exit code (0 ok, 1 failure, 2 bad input, 3 interrupted).

@@ -38,24 +38,34 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
     return w > 0 ? n * double(e_.step() - step0) / w : 0.0;
   };
 
+  // A resumed run starts where its checkpoint was written: not again at that step.
+  if (resumed_) last_checkpoint_step_ = e_.step();
+  auto checkpoint = [&] {
+    if (checkpoint_ && last_checkpoint_step_ != e_.step()) checkpoint_(pos_);
+    last_checkpoint_step_ = e_.step();
+  };
   for (; pos_.stage < stages_.size(); ++pos_.stage) {
     const Stage& st = stages_[pos_.stage];
-    if (!resumed_) pos_.stage_start_step = e_.step();
-    resumed_ = false;
     e_.set_theta(st.theta_deg);
-    {
+    if (!resumed_) {
+      pos_.stage_start_step = e_.step();
       const Snapshot s = snapshot();
       for (auto* o : observers_) o->stage_begin(s);
     }
+    resumed_ = false;
     const std::int64_t end = pos_.stage_start_step + std::llround(st.duration / dt);
     std::string why = "duration";
     while (e_.step() < end) {
       if (stop && stop->load()) {
+        checkpoint();
         out.interrupted = true;
         break;
       }
-      // Next event: an observer's step, an end-condition check, a progress tick, or the end.
+      if (checkpoint_steps_ > 0 && e_.step() % checkpoint_steps_ == 0) checkpoint();
+      // Next event: an observer's step, an end-condition check, a checkpoint, a progress
+      // tick, or the end. (Where a step loop is cut does not change the trajectory.)
       std::int64_t next = std::min(end, e_.step() + 256);
+      if (checkpoint_steps_ > 0) next = std::min(next, (e_.step() / checkpoint_steps_ + 1) * checkpoint_steps_);
       for (auto* o : observers_) {
         const auto iv = o->interval();
         next = std::min(next, (e_.step() / iv + 1) * iv);
@@ -87,8 +97,9 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
       if (progress_) progress_->update(st.name, e_.time(), t_end, pss());
     }
     if (out.interrupted) break;
-    out.stage_end.push_back(why);
+    pos_.stage_end.push_back(why);
   }
+  out.stage_end = pos_.stage_end;
   if (progress_) {
     progress_->update(pos_.stage < stages_.size() ? stages_[pos_.stage].name : "done", e_.time(), t_end, pss(), true);
     progress_->done();

@@ -104,6 +104,13 @@ template <class T>
 std::vector<T> H5File::read_vec(const std::string& path, hid_t type, std::size_t expect) const {
   const std::size_t n = read_raw_size(path);
   if (n > max_elems) throw H5Error(path_ + ": dataset " + path + " is implausibly large");
+  // Deflate compresses at most ~1032:1, so a dataset cannot hold much more than that many
+  // times the file's size: a corrupt dataspace is refused before anything is allocated.
+  hsize_t file_bytes = 0;
+  if (H5Fget_filesize(id_, &file_bytes) < 0) throw H5Error(path_ + ": cannot get the file size");
+  if (double(n) * sizeof(T) > 1100.0 * double(file_bytes) + double(1 << 20))
+    throw H5Error(path_ + ": dataset " + path + " claims " + std::to_string(n) +
+                  " values, more than a file of " + std::to_string(file_bytes) + " bytes can hold");
   if (expect != SIZE_MAX && n != expect)
     throw H5Error(path_ + ": dataset " + path + " has " + std::to_string(n) + " values, expected " +
                   std::to_string(expect));

@@ -1,6 +1,7 @@
 #include "io/run_folder.hpp"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,7 +13,7 @@ namespace chute {
 
 namespace fs = std::filesystem;
 
-void prepare_run_folder(const std::string& dir, bool force) {
+void prepare_run_folder(const std::string& dir, bool force, std::uint64_t bytes_needed) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw RunFolderError("output '" + dir + "' exists and is not a folder");
@@ -21,7 +22,14 @@ void prepare_run_folder(const std::string& dir, bool force) {
   }
   fs::create_directories(dir, ec);
   if (ec) throw RunFolderError("cannot create run folder '" + dir + "': " + ec.message());
-  // Writable, and with some room left: write and remove a probe file.
+  check_output_space(dir, bytes_needed);
+}
+
+void check_output_space(const std::string& dir, std::uint64_t bytes_needed) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw RunFolderError("run folder '" + dir + "' is not a folder");
+  // Writable, and with some room left: write and remove a probe file (this also catches a
+  // file-size limit or quota that statvfs does not show).
   const std::string probe = dir + "/.write-probe";
   {
     std::ofstream f(probe, std::ios::binary);
@@ -34,6 +42,14 @@ void prepare_run_folder(const std::string& dir, bool force) {
     }
   }
   fs::remove(probe, ec);
+  struct statvfs vfs {};
+  if (bytes_needed > 0 && ::statvfs(dir.c_str(), &vfs) == 0) {
+    const double avail = double(vfs.f_bavail) * double(vfs.f_frsize);
+    if (avail < double(bytes_needed))
+      throw RunFolderError("run folder '" + dir + "' has " + std::to_string(avail / 1e6) +
+                           " MB free; the run needs about " + std::to_string(double(bytes_needed) / 1e6) +
+                           " MB (final state and checkpoints)");
+  }
 }
 
 static void fsync_path(const std::string& p) {

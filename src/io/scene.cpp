@@ -113,15 +113,18 @@ void validate_table(const toml::table& t, const std::string& prefix) {
         }
       continue;
     }
-    if (auto sub = node.as_table()) {
-      bool any = false;
-      for (auto& k : scene_schema())
-        if (k.path.rfind(path + ".", 0) == 0) any = true;
-      if (!any) unknown(path);
+    bool section = false;  // path names a [section] of the schema
+    for (auto& k : scene_schema())
+      if (k.path.rfind(path + ".", 0) == 0) section = true;
+    const KeySpec* spec = find_key(path);
+    if (auto sub = node.as_table(); sub && !spec) {
+      if (!section) unknown(path);
       validate_table(*sub, path);
       continue;
     }
-    const KeySpec* spec = find_key(path);
+    if (!spec && section)
+      throw SceneError(path, "value " + node_text(node) + " given for a section; allowed: a [" + path +
+                                 "] table of keys (`chutelab keys` lists them)");
     if (!spec) unknown(path);
     check_value(path, *spec, node);
   }
@@ -227,6 +230,20 @@ Scene Scene::from_string(const std::string& text, const std::vector<std::string>
   return s;
 }
 
+Scene Scene::from_resolved(const std::string& text) {
+  Scene s;
+  try {
+    s.user_ = toml::parse(text);
+  } catch (const toml::parse_error& e) {
+    throw SceneError("", std::string("resolved scene is not valid TOML: ") + std::string(e.description()));
+  }
+  s.resolved_input_ = true;
+  s.name_ = "scene";
+  s.dir_ = fs::current_path().string();
+  s.validate_and_resolve();
+  return s;
+}
+
 void Scene::validate_and_resolve() {
   validate_table(user_, "");
   resolved_ = user_;
@@ -250,11 +267,17 @@ void Scene::validate_and_resolve() {
       }
   if (str("name").empty()) resolved_.insert_or_assign("name", name_);
   else name_ = str("name");
+  // The name becomes the default run folder runs/<name>: one plain path component.
+  if (name_.empty() || name_ == "." || name_ == ".." || name_.find('/') != std::string::npos ||
+      std::any_of(name_.begin(), name_.end(), [](unsigned char ch) { return ch < 0x20; }))
+    throw SceneError("name", "value \"" + name_ + "\" cannot name a run folder; allowed: a name without '/' "
+                             "or control characters, other than \".\" and \"..\"");
 
   // Cross-key rules.
   if (num("grains.d_min") > num("grains.d_max"))
     throw SceneError("grains.d_min", "value " + fmt_num(num("grains.d_min")) +
                                          " exceeds grains.d_max = " + fmt_num(num("grains.d_max")));
+  if (resolved_input_) return;  // already passed the rules below when it was resolved
   if (is_set("time.dt") && is_set("time.n_c"))
     throw SceneError("time.dt", "time.dt and time.n_c are both given; give one of the two");
   if (stage_count() > 0)

@@ -17,6 +17,9 @@ class Scene {
   static Scene from_file(const std::string& path, const std::vector<std::string>& overrides = {});
   static Scene from_string(const std::string& text, const std::vector<std::string>& overrides = {},
                            const std::string& name = "scene");
+  // A scene's own resolved_toml() (a run folder's scene.toml, a checkpoint's scene): every key
+  // is present, so the "both given" rules, which a resolution already passed, do not apply.
+  static Scene from_resolved(const std::string& text);
 
   double num(const std::string& path) const;
   std::int64_t integer(const std::string& path) const;
@@ -40,6 +43,7 @@ class Scene {
 
  private:
   void validate_and_resolve();
+  bool resolved_input_ = false;
   const toml::node* get(const std::string& path) const;
 
   toml::table user_, resolved_;

@@ -82,6 +82,11 @@ std::vector<KeySpec> make_schema() {
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},
       {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+      // ---- checkpoints (docs/reliability.md) ----
+      {"checkpoint.interval", K::Number, "50.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between checkpoints in <run>/checkpoints/ (0 = only when interrupted "
+       "by SIGINT / SIGTERM)"},
+      {"checkpoint.keep", K::Integer, "3", 1, 1000, "", "Newest checkpoints kept; older ones are deleted"},
   };
 }
 }  // namespace

@@ -40,13 +40,20 @@ void write_grains_group(H5File& f, const Grains& g) {
   f.attr("/grains", "count", static_cast<std::int64_t>(g.size()));
 }
 
+bool finite3(const std::vector<Vec3>& a) {
+  for (const auto& v : a)
+    if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z())) return false;
+  return true;
+}
+
+// Every dataset's size is checked against the grain count before anything is allocated for
+// it, and every value that could make the engine misbehave is checked (defensive reading).
 Grains read_grains_group(const H5File& f) {
   const auto n64 = f.attr_i64("/grains", "count");
   if (n64 < 0 || n64 > (1LL << 30)) throw H5Error("implausible grain count " + std::to_string(n64));
   const std::size_t n = static_cast<std::size_t>(n64);
   Grains g;
-  g.resize(n);
-  g.id = f.read_i32("/grains/id", n);
+  g.id = f.read_i32("/grains/id", n);  // a wrong count fails here, before the big arrays
   g.x = unflat(f.read_f64("/grains/position", 3 * n));
   g.v = unflat(f.read_f64("/grains/velocity", 3 * n));
   g.w = unflat(f.read_f64("/grains/angular_velocity", 3 * n));
@@ -56,7 +63,12 @@ Grains read_grains_group(const H5File& f) {
   if (f.exists("/grains/force")) {
     g.f = unflat(f.read_f64("/grains/force", 3 * n));
     g.t = unflat(f.read_f64("/grains/torque", 3 * n));
+  } else {
+    g.f.assign(n, Vec3::Zero());
+    g.t.assign(n, Vec3::Zero());
   }
+  g.image_x.assign(n, 0);
+  g.image_y.assign(n, 0);
   if (f.exists("/grains/image")) {
     auto img = f.read_i32("/grains/image", 2 * n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -64,10 +76,15 @@ Grains read_grains_group(const H5File& f) {
       g.image_y[i] = img[2 * i + 1];
     }
   }
+  if (!finite3(g.x) || !finite3(g.v) || !finite3(g.w) || !finite3(g.f) || !finite3(g.t))
+    throw H5Error("a grain has a non-finite position, velocity, force or torque");
+  g.inv_m.resize(n);
+  g.inv_I.resize(n);
   std::vector<std::uint8_t> seen(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(g.r[i] > 0) || !(g.m[i] > 0) || !std::isfinite(g.x[i].squaredNorm()))
-      throw H5Error("grain " + std::to_string(i) + " has a non-positive radius or mass or a non-finite position");
+    if (!(g.r[i] > 0) || !(g.m[i] > 0) || !std::isfinite(g.r[i]) || !std::isfinite(g.m[i]))
+      throw H5Error("grain " + std::to_string(i) + " has a non-positive or non-finite radius or mass");
+    if (g.fixed[i] > 1) throw H5Error("grain " + std::to_string(i) + " has a fixed flag other than 0 or 1");
     if (g.id[i] < 0 || static_cast<std::size_t>(g.id[i]) >= n || seen[g.id[i]]++)
       throw H5Error("grain ids are not a permutation of 0..N-1");
     g.inv_m[i] = g.fixed[i] ? 0.0 : 1.0 / g.m[i];
@@ -79,6 +96,11 @@ Grains read_grains_group(const H5File& f) {
 
 void write_state(const std::string& path, const EngineState& s, const StateMeta& meta) {
   H5File f = H5File::create(path);
+  write_state(f, s, meta);
+  f.flush();
+}
+
+void write_state(H5File& f, const EngineState& s, const StateMeta& meta) {
   f.attr("/", "format", std::string("chutelab-state"));
   f.attr("/", "format_version", kStateFormatVersion);
   f.attr("/", "chutelab_version", std::string(CHUTELAB_VERSION));
@@ -124,11 +146,14 @@ void write_state(const std::string& path, const EngineState& s, const StateMeta&
   f.write("/contacts/id_j", cj);
   f.write("/contacts/sliding", cs);
   f.write("/contacts/tangential_displacement", ch, 3);
-  f.flush();
 }
 
 EngineState read_state(const std::string& path, StateMeta* meta) {
   H5File f = H5File::open_read(path);
+  return read_state(f, path, meta);
+}
+
+EngineState read_state(const H5File& f, const std::string& path, StateMeta* meta) {
   if (!f.has_attr("/", "format") || f.attr_str("/", "format") != "chutelab-state")
     throw H5Error("'" + path + "' is not a ChuteLab state file");
   const auto ver = f.attr_i64("/", "format_version");
@@ -166,8 +191,18 @@ EngineState read_state(const std::string& path, StateMeta* meta) {
     throw H5Error("'" + path + "': pair list offsets are inconsistent");
   for (std::size_t i = 0; i < n; ++i)
     if (L.start[i] > L.start[i + 1]) throw H5Error("'" + path + "': pair list offsets decrease");
-  for (auto j : L.j)
-    if (j < 0 || static_cast<std::size_t>(j) >= n) throw H5Error("'" + path + "': pair partner out of range");
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto p = L.start[i]; p < L.start[i + 1]; ++p)
+      if (L.j[p] < 0 || static_cast<std::size_t>(L.j[p]) >= n || static_cast<std::size_t>(L.j[p]) == i)
+        throw H5Error("'" + path + "': pair partner out of range");
+  for (std::size_t p = 0; p < np; ++p)
+    if (L.sx[p] < -1 || L.sx[p] > 1 || L.sy[p] < -1 || L.sy[p] > 1 || L.touching[p] > 1 || L.sliding[p] > 1)
+      throw H5Error("'" + path + "': pair image shift or contact flag out of range");
+  for (double h : L.history)
+    if (!std::isfinite(h)) throw H5Error("'" + path + "': non-finite contact history");
+  if (!finite3(s.x_at_build)) throw H5Error("'" + path + "': non-finite position at the last neighbour build");
+  if (s.step < 0 || !std::isfinite(s.time) || !std::isfinite(s.theta_deg) || s.builds < 0)
+    throw H5Error("'" + path + "': implausible clock (step, time, inclination or build count)");
   if (meta) {
     meta->box.lx = f.attr_f64("/", "lx");
     meta->box.ly = f.attr_f64("/", "ly");

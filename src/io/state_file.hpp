@@ -7,6 +7,8 @@
 
 namespace chute {
 
+class H5File;
+
 inline constexpr std::int64_t kStateFormatVersion = 1;
 
 struct StateMeta {
@@ -18,6 +20,9 @@ struct StateMeta {
 void write_state(const std::string& path, const EngineState& s, const StateMeta& meta);
 // Throws H5Error / std::runtime_error with a clear message for anything inconsistent.
 EngineState read_state(const std::string& path, StateMeta* meta = nullptr);
+// The same into / from an open file (checkpoints add their own groups next to the state).
+void write_state(H5File& f, const EngineState& s, const StateMeta& meta);
+EngineState read_state(const H5File& f, const std::string& label, StateMeta* meta = nullptr);
 
 // Only the fixed grains of a state (the cached base).
 void write_grains(const std::string& path, const Grains& g, const Box& box, double z_top);
