@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace chute {
 
 namespace fs = std::filesystem;
@@ -61,6 +63,11 @@ std::unique_ptr<CheckpointReader> open_resume_checkpoint(const std::string& run_
   const std::string scene_file = run_dir + "/scene.toml";
   if (!fs::is_regular_file(scene_file, ec))
     throw ResumeError("'" + run_dir + "' has no scene.toml: it is not a ChuteLab run folder");
+  if (fs::is_regular_file(run_dir + "/summary.json", ec)) {
+    const auto sum = nlohmann::json::parse(read_text(run_dir + "/summary.json"), nullptr, false);
+    if (!sum.is_discarded() && sum.is_object() && sum.value("interrupted", true) == false)
+      throw ResumeError("the run in '" + run_dir + "' has finished (see its summary.json); nothing to resume");
+  }
   const auto all = list_checkpoints(RunCheckpoints::folder(run_dir));
   if (all.empty())
     throw ResumeError("run folder '" + run_dir + "' has no checkpoint to resume from (" +

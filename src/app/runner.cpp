@@ -61,7 +61,7 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
         out.interrupted = true;
         break;
       }
-      if (checkpoint_steps_ > 0 && e_.step() % checkpoint_steps_ == 0) checkpoint();
+      if (checkpoint_steps_ > 0 && e_.step() > 0 && e_.step() % checkpoint_steps_ == 0) checkpoint();
       // Next event: an observer's step, an end-condition check, a checkpoint, a progress
       // tick, or the end. (Where a step loop is cut does not change the trajectory.)
       std::int64_t next = std::min(end, e_.step() + 256);
