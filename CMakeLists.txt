@@ -21,6 +21,12 @@ if(CHUTELAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(CHUTELAB_FUZZ "Build only the libFuzzer targets tests/fuzz/fuzz_*.cpp (clang; scripts/fuzz.sh)" OFF)
+if(CHUTELAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -46,6 +52,22 @@ target_link_libraries(chutelab_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(chutelab_core PUBLIC CHUTELAB_VERSION="${PROJECT_VERSION}"
   CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Fuzzing build: the core library and one executable per target, nothing else.
+if(CHUTELAB_FUZZ)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE chutelab_core)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  # The scene fuzzer also checks the scene -> configuration step of the app layer.
+  target_sources(fuzz_scene PRIVATE src/app/configure.cpp)
+  add_executable(make_fuzz_corpus tests/fuzz/make_fuzz_corpus.cpp)
+  target_link_libraries(make_fuzz_corpus PRIVATE chutelab_core)
+  return()
+endif()
 
 # What a user looks at: VTK files, off-screen images, plots, movies.
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)

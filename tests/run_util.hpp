@@ -58,6 +58,17 @@ inline std::string read_file(const std::string& path) {
   return o.str();
 }
 
+// Waits (up to timeout) until pred() is true; returns whether it became true.
+template <class P>
+bool wait_for(P pred, double timeout_s, double poll_s = 0.005) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+  }
+  return pred();
+}
+
 struct Limits {
   rlim_t fsize = RLIM_INFINITY;  // RLIMIT_FSIZE for the child: a "full disk"
 };
@@ -118,11 +129,15 @@ class Child {
   int status_ = 0;
 };
 
-// Runs chutelab to the end; returns its exit code and (in out) what it printed.
-inline int run_cli(const std::vector<std::string>& args, std::string* out = nullptr, Limits lim = {}) {
+// Runs chutelab to the end (killed after timeout_s: 124); returns its exit code and (in out)
+// what it printed.
+inline int run_cli(const std::vector<std::string>& args, std::string* out = nullptr, Limits lim = {},
+                   double timeout_s = 300) {
   const std::string log = fresh_dir("log") + "/out.txt";
   Child c(args, log, lim);
-  const int rc = c.wait();
+  const bool ended = wait_for([&] { return !c.running(); }, timeout_s, 0.002);
+  if (!ended) c.signal(SIGKILL);
+  const int rc = ended ? c.wait() : (c.wait(), 124);
   if (out) *out = c.output();
   fs::remove_all(fs::path(log).parent_path());
   return rc;
@@ -240,17 +255,6 @@ inline std::size_t h5_dataset_count(const std::string& path) {
   for (bool d : w.is_dataset) n += d;
   H5Fclose(f);
   return n;
-}
-
-// Waits (up to timeout) until pred() is true; returns whether it became true.
-template <class P>
-bool wait_for(P pred, double timeout_s, double poll_s = 0.005) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
-  }
-  return pred();
 }
 
 }  // namespace chute::testing_util

@@ -42,17 +42,18 @@ static void check_grains_fit(const Scene& s, const ChuteConfig& c) {
   const double id_limit = 2147483647.0;
   const double mem = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   const double mem_limit = mem > 0 ? mem / kBytesPerGrain : id_limit;
-  const double limit = std::min(id_limit, mem_limit);
-  if (total <= limit) return;
-  const std::string why = limit == id_limit ? "grain ids are 32-bit"
-                                            : "this machine's " + fmt(mem / 1e9) + " GB of memory at about " +
-                                                  fmt(kBytesPerGrain) + " bytes per grain";
+  if (total <= std::min(id_limit, mem_limit)) return;
+  const double limit = total > id_limit ? id_limit : mem_limit;
+  const std::string why = total > id_limit ? "grain ids are 32-bit"
+                                           : "this machine's " + fmt(mem / 1e9) + " GB of memory at about " +
+                                                 fmt(kBytesPerGrain) + " bytes per grain";
   const std::string what = "gives about " + fmt(total) + " grains in a " + fmt(c.box.lx) + " x " +
                            fmt(c.box.ly) + " d box; at most " + fmt(limit) + " fit (" + why + ")";
   if (flowing + base >= pour) {
-    const double hmax = std::max(0.0, (limit - base) / area);
-    throw SceneError("box.h", "value " + fmt(c.h_nominal) + " " + what + "; allowed: box.h <= " + fmt(hmax) +
-                                  " or a smaller box");
+    const double hmax = (limit - base) / area;
+    throw SceneError("box.h", "value " + fmt(c.h_nominal) + " " + what + "; allowed: " +
+                                  (hmax > 0 ? "box.h <= " + fmt(hmax) + " or a smaller box"
+                                            : "a smaller box (its base alone needs about " + fmt(base) + " grains)"));
   }
   throw SceneError("base.pack_height", "value " + fmt(c.base.pack_height) + " " + what +
                                            " while pouring the base; allowed: a smaller box or packing");

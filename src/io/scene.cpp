@@ -279,7 +279,8 @@ void Scene::validate_and_resolve() {
                                          " exceeds grains.d_max = " + fmt_num(num("grains.d_max")));
   if (resolved_input_) return;  // already passed the rules below when it was resolved
   if (is_set("time.dt") && is_set("time.n_c"))
-    throw SceneError("time.dt", "time.dt and time.n_c are both given; give one of the two");
+    throw SceneError("time.dt", "value " + fmt_num(num("time.dt")) + " and time.n_c = " + fmt_num(num("time.n_c")) +
+                                    " are both given; allowed: one of the two");
   if (stage_count() > 0)
     for (const char* k : {"protocol.erase_theta_deg", "protocol.erase_duration",
                           "protocol.relax_duration", "protocol.measure_duration"})
