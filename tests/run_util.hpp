@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -92,6 +93,8 @@ class Child {
         struct rlimit r{lim.fsize, lim.fsize};
         ::setrlimit(RLIMIT_FSIZE, &r);
       }
+      // Threads that sleep at once at a barrier: a loaded test machine stays usable.
+      ::setenv("OMP_WAIT_POLICY", "passive", 0);
       ::execve(argv[0], argv.data(), environ);
       ::_exit(127);
     }
@@ -141,6 +144,37 @@ inline int run_cli(const std::vector<std::string>& args, std::string* out = null
   if (out) *out = c.output();
   fs::remove_all(fs::path(log).parent_path());
   return rc;
+}
+
+// A run folder made once per binary and scene and shared by the test processes that need it
+// (ctest runs every test in its own process; a lock keeps parallel ones from racing). Returns
+// the folder, or "" when the run failed (its output in *out).
+inline std::string shared_run(const std::string& name, const std::string& scene_text,
+                              const std::vector<std::string>& args, std::string* out) {
+  std::error_code ec;
+  const auto bin_time = fs::last_write_time(CHUTELAB_BINARY, ec).time_since_epoch().count();
+  const std::size_t key = std::hash<std::string>{}(scene_text + "|" + std::to_string(bin_time) + "|" +
+                                                   std::to_string(fs::file_size(CHUTELAB_BINARY, ec)));
+  const fs::path base = fs::path(::testing::TempDir()) / ("chutelab-shared-" + name + "-" + std::to_string(key));
+  const int lock = ::open((base.string() + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ::flock(lock, LOCK_EX);
+  std::string result;
+  if (fs::exists(base / "run" / "summary.json")) {
+    result = (base / "run").string();
+  } else {
+    fs::remove_all(base);
+    fs::create_directories(base);
+    write_file((base / "scene.toml").string(), scene_text);
+    std::vector<std::string> a{"run", (base / "scene.toml").string(), "-o", (base / "tmp").string()};
+    a.insert(a.end(), args.begin(), args.end());
+    if (run_cli(a, out) == 0) {
+      fs::rename(base / "tmp", base / "run");
+      result = (base / "run").string();
+    }
+  }
+  ::flock(lock, LOCK_UN);
+  ::close(lock);
+  return result;
 }
 
 // ---- HDF5: every dataset and attribute of two files, compared byte for byte ----

@@ -21,6 +21,8 @@ struct BadCase {
   std::vector<std::string> expect; // substrings of the message
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }  // readable test lists
+
 // A valid scene: the bad part is added in a table of its own or through --set.
 std::string valid() { return tiny_scene(); }
 
@@ -52,7 +54,7 @@ std::vector<BadCase> cases() {
       {"negative_box_length", v, set("box.lx=-6"), {"box.lx", "-6", "out of range", "[4, 10000]"}},
       {"negative_diameter", v, set("grains.d_min=-0.9"), {"grains.d_min", "-0.9", "[0.5, 1] d"}},
       {"negative_height", v, set("box.h=-3"), {"box.h", "-3", "[0, 500] d"}},
-      {"n_c_too_small", v, set("time.n_c=2"), {"time.n_c", "value 2", "[4, 1e+06]"}},
+      {"n_c_too_small", v, set("time.n_c=2"), {"time.n_c", "value 2", "below 4 steps per contact", "allowed: [4, 1e6]"}},
       {"keep_zero", v, set("checkpoint.keep=0"), {"checkpoint.keep", "value 0", "[1, 1000]"}},
       {"nan_stiffness", v, set("contact.k_n=nan"), {"contact.k_n", "nan", "is not finite"}},
       {"nan_in_file", with("[grains]\nd_max = nan\n"), {}, {"grains.d_max", "nan", "is not finite"}},

@@ -23,22 +23,38 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_util;
 
-// 6 time units (~5,000 steps), a checkpoint every half time unit, two threads: the force
-// buffers of several threads are part of what must continue exactly.
+// 6 time units (~5,000 steps), a checkpoint every half time unit. The SIGKILL test runs on two
+// threads (the force buffers of several threads are part of what must continue exactly), the
+// others on one.
 class Resume : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root = fresh_dir("resume");
-    scene = root + "/tiny.toml";
-    write_file(scene, tiny_scene() + "[checkpoint]\ninterval = 0.5\nkeep = 3\n");
-    ref = root + "/ref";
+    scene = root + "/scene.toml";  // the name (and so the resolved scene) of the shared runs
+    const std::string text = tiny_scene() + "[checkpoint]\ninterval = 0.5\nkeep = 3\n";
+    write_file(scene, text);
     std::string out;
-    ref_rc = run_cli({"run", scene, "-o", ref, "-j2", "-q"}, &out);
+    ref = shared_run("resume-ref-j1", text, {"-j1", "-q"}, &out);  // the uninterrupted run
+    ref_rc = ref.empty() ? 1 : 0;
     ref_out = out;
     if (ref_rc == 0) ref_wall = summary(ref)["wall_s"].get<double>();  // the stepping, not the base pour
+    ref_j1 = ref;
+    wall_j1 = ref_wall;
+  }
+  static void use_two_threads() {
+    std::string out;
+    ref = shared_run("resume-ref-j2", read_file(scene), {"-j2", "-q"}, &out);
+    ASSERT_FALSE(ref.empty()) << out;
+    ref_wall = summary(ref)["wall_s"].get<double>();
+    threads = "-j2";
   }
   static void TearDownTestSuite() { fs::remove_all(root); }
   void SetUp() override { ASSERT_EQ(ref_rc, 0) << ref_out; }
+  void TearDown() override {  // back to the one-thread reference
+    ref = ref_j1;
+    ref_wall = wall_j1;
+    threads = "-j1";
+  }
 
   static nlohmann::json summary(const std::string& dir) {
     return nlohmann::json::parse(read_file(dir + "/summary.json"));
@@ -50,7 +66,7 @@ class Resume : public ::testing::Test {
     EXPECT_EQ(h5_differences(ref + "/final_state.h5", dir + "/final_state.h5"), "");
     const auto a = summary(ref), b = summary(dir);
     for (const char* k : {"steps", "time", "neighbor_builds", "final_kinetic_energy", "final_rotational_energy",
-                          "stages", "N_flowing", "N_base", "z_base"})
+                          "stages", "N_flowing", "N_base", "z_base", "health"})
       EXPECT_EQ(a[k], b[k]) << k;
     EXPECT_GE(b["resumes"].get<int>(), 1);
   }
@@ -58,7 +74,7 @@ class Resume : public ::testing::Test {
   // first checkpoint (plus delay_s). Returns the exit code; killed_early when it finished first.
   static int run_and_stop(const std::string& dir, int sig, double delay_s, bool* finished_first,
                           std::string* out) {
-    Child c({"run", scene, "-o", dir, "-j2", "-q"}, dir + ".log");
+    Child c({"run", scene, "-o", dir, threads, "-q"}, dir + ".log");
     const bool ck = wait_for([&] { return !list_checkpoints(dir + "/checkpoints").empty() || !c.running(); }, 120);
     EXPECT_TRUE(ck);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
@@ -70,11 +86,14 @@ class Resume : public ::testing::Test {
   }
 
   static inline std::string root, scene, ref, ref_out;
+  static inline std::string threads = "-j1", ref_j1;
+  static inline double wall_j1 = 0;
   static inline int ref_rc = -1;
   static inline double ref_wall = 0;
 };
 
 TEST_F(Resume, SigkillAtARandomMomentThenResumeIsBitIdentical) {
+  use_two_threads();
   const unsigned seed = std::random_device{}();
   std::mt19937 rng(seed);
   bool killed = false;

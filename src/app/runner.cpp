@@ -46,8 +46,8 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
   };
   for (; pos_.stage < stages_.size(); ++pos_.stage) {
     const Stage& st = stages_[pos_.stage];
-    e_.set_theta(st.theta_deg);
-    if (!resumed_) {
+    if (!resumed_) {  // a resumed stage has begun: its angle and forces are in the state
+      e_.set_theta(st.theta_deg);
       pos_.stage_start_step = e_.step();
       const Snapshot s = snapshot();
       for (auto* o : observers_) o->stage_begin(s);
