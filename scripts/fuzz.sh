@@ -63,7 +63,7 @@ for t in "${targets[@]}"; do
   for c in $(find "$build/crashes/$t" -type f | head -20); do
     echo "   $(basename "$c"):"
     CHUTELAB_FUZZ_TMP="$scratch" ASAN_OPTIONS="$asan" "$build/$t" "$c" 2>&1 | \
-      grep -E "ERROR: |^ +#[0-9] " | head -4 | sed 's/^/      /'
+      grep -E "ERROR: |^ +#[0-9] " | head -4 | sed 's/^/      /' || true
   done
   [ "$crashes" -eq 0 ] || status=1
 done

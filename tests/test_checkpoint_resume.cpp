@@ -253,5 +253,17 @@ TEST_F(ResumeRefusal, NoCheckpointNoFolderFinishedRun) {
   EXPECT_NE(out.find("contradicts"), std::string::npos) << out;
 }
 
+TEST_F(ResumeRefusal, ForceStartsAnewWithoutTheOldCheckpoints) {
+  // --force overwrites a run folder: the old run's checkpoints must not outlive it, or a later
+  // --resume would continue the old run.
+  const auto old = list_checkpoints(dir + "/checkpoints");
+  ASSERT_FALSE(old.empty());
+  std::string out;
+  EXPECT_EQ(run_cli({"run", scene, "-o", dir, "--force", "-q", "-j1", "--set", "checkpoint.interval=0"}, &out), 0)
+      << out;
+  EXPECT_TRUE(list_checkpoints(dir + "/checkpoints").empty());
+  EXPECT_EQ(h5_differences(ref + "/final_state.h5", dir + "/final_state.h5", {"scene"}), "");
+}
+
 }  // namespace
 }  // namespace chute

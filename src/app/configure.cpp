@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "chute/base_builder.hpp"
+#include "io/guarded_read.hpp"
 #include "io/state_file.hpp"
 
 namespace chute {
@@ -174,6 +175,7 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
       throw SceneError("initial_state", "file '" + init + "' does not exist");
     StateMeta meta;
     try {
+      probe_read(init, [&] { (void)read_state(init); });  // a file from elsewhere: libhdf5 may crash on it
       out.state = std::make_unique<EngineState>(read_state(init, &meta));
     } catch (const std::exception& e) {
       throw SceneError("initial_state", std::string("cannot read '") + init + "': " + e.what());
@@ -198,6 +200,7 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
   bool loaded = false;
   if (use_cache && fs::exists(file)) {
     try {
+      probe_read(file.string(), [&] { (void)read_grains(file.string()); });
       base = read_grains(file.string(), nullptr, &z_top);
       loaded = true;
       out.base_source = "cache:" + file.string();

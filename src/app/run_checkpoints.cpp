@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/guarded_read.hpp"
+
 namespace chute {
 
 namespace fs = std::filesystem;
@@ -54,6 +56,20 @@ std::string first_difference(const std::string& here, const std::string& there) 
       return "first difference at line " + std::to_string(line) + ": '" + la + "' vs '" + lb + "' in the checkpoint";
   }
 }
+// Reads a checkpoint, first in a child process: a file with a valid seal that libhdf5 still
+// cannot parse (one forged or written by something else) ends as an error, not a crash.
+void open_checked(const std::string& path, std::unique_ptr<CheckpointReader>& r) {
+  try {
+    probe_read(path, [&] {
+      CheckpointReader probe(path);
+      (void)probe;
+    });
+  } catch (const GuardedReadError& e) {
+    const std::string m = e.what();
+    throw CheckpointError(m.rfind("checkpoint", 0) == 0 ? m : "checkpoint refused: " + m);
+  }
+  r = std::make_unique<CheckpointReader>(path);
+}
 }  // namespace
 
 std::unique_ptr<CheckpointReader> open_resume_checkpoint(const std::string& run_dir,
@@ -76,15 +92,16 @@ std::unique_ptr<CheckpointReader> open_resume_checkpoint(const std::string& run_
   // newest checkpoint, so one that is damaged needs a person's look (docs/reliability.md).
   std::unique_ptr<CheckpointReader> r;
   try {
-    r = std::make_unique<CheckpointReader>(all.front());
-  } catch (const CheckpointError& e) {
+    open_checked(all.front(), r);
+  } catch (const std::exception& e) {
     std::string hint;
     for (std::size_t k = 1; k < all.size() && hint.empty(); ++k) {
       try {
-        CheckpointReader older(all[k]);
+        std::unique_ptr<CheckpointReader> older;
+        open_checked(all[k], older);
         hint = "; to resume from the older checkpoint " + all[k] + ", move " + all.front() + " out of " +
                RunCheckpoints::folder(run_dir);
-      } catch (const CheckpointError&) {
+      } catch (const std::exception&) {
       }
     }
     throw ResumeError(e.what() + hint);

@@ -208,6 +208,9 @@ EngineState read_state(const H5File& f, const std::string& path, StateMeta* meta
     meta->box.ly = f.attr_f64("/", "ly");
     meta->z_base = f.attr_f64("/", "z_base");
     meta->scene_toml = f.attr_str("/", "scene");
+    if (!(meta->box.lx > 0) || !(meta->box.ly > 0) || !std::isfinite(meta->box.lx) ||
+        !std::isfinite(meta->box.ly) || !std::isfinite(meta->z_base))
+      throw H5Error("'" + path + "': implausible box or base height");
   }
   return s;
 }

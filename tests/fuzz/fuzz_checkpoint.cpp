@@ -1,14 +1,18 @@
 // libFuzzer target: the checkpoint reader exactly as `chutelab run --resume` uses it (seal
 // check, then HDF5, then the state's and run record's validation, then the observers'
 // archives). Any outcome but a checkpoint or a CheckpointError is a bug.
+// An input starting with "SEAL" is sealed by the harness (the rest of it, with a valid CRC):
+// that explores what lies behind the seal, which damaged files never reach.
 #include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "io/checkpoint.hpp"
+#include "io/file_seal.hpp"
 
 namespace {
 // Reads every array an observer saved, the way an observer's load() would.
@@ -32,12 +36,18 @@ std::string scratch_path() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = scratch_path();
+  const bool seal = size >= 4 && std::memcmp(data, "SEAL", 4) == 0;
+  if (seal) {
+    data += 4;
+    size -= 4;
+  }
   if (FILE* f = std::fopen(path.c_str(), "wb")) {
     std::fwrite(data, 1, size, f);
     std::fclose(f);
   } else {
     return 0;
   }
+  if (seal) chute::seal_file(path);
   try {
     chute::CheckpointReader r(path);
     std::vector<AnyObserver> obs;

@@ -2,10 +2,13 @@
 // kind the readers accept (frictional and frictionless, with and without observers).
 // Usage: make_fuzz_corpus CHECKPOINT_DIR STATE_DIR   (run by scripts/fuzz.sh when empty)
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "engine/engine.hpp"
 #include "io/checkpoint.hpp"
+#include "io/file_seal.hpp"
 #include "io/state_file.hpp"
 
 namespace {
@@ -59,6 +62,12 @@ int main(int argc, char** argv) {
     r.stage_end.clear();
     chute::write_checkpoint(cdir + "/" + tag + "-plain.h5", e.state(), r, {});
     chute::write_state(sdir + "/" + tag + "-state.h5", e.state(), chute::StateMeta{e.box(), 0.5, r.scene_toml});
+    // The same checkpoint without its seal, prefixed "SEAL": fuzz_checkpoint seals it itself.
+    const std::string plain = cdir + "/" + tag + "-observer.h5";
+    std::ifstream in(plain, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    bytes.resize(bytes.size() - chute::kSealBytes);
+    std::ofstream(cdir + "/" + tag + "-harness-sealed.bin", std::ios::binary) << "SEAL" << bytes;
   }
   return 0;
 }

@@ -1,0 +1,22 @@
+#pragma once
+// Reads a file from elsewhere in a forked child first, so that a crash inside libhdf5 on a
+// malformed file becomes an error message instead of the end of the program. libhdf5 1.10
+// reads out of bounds on some malformed attribute messages (found by tests/fuzz/fuzz_state,
+// docs/reliability.md); the child takes that risk, the parent reads only a file the child
+// read to the end without failing.
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace chute {
+
+struct GuardedReadError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Runs read() in a child process. Returns when it finished without an exception; otherwise
+// throws GuardedReadError with the exception's message, or saying that the HDF5 library
+// crashed on path. read() must not need anything the child would have to hand back.
+void probe_read(const std::string& path, const std::function<void()>& read);
+
+}  // namespace chute
