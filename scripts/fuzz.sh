@@ -48,15 +48,19 @@ for t in "${targets[@]}"; do
   # allocator_may_return_null: a huge request gets NULL (as from glibc), so what counts is
   # whether the caller copes with it, not the request itself.
   asan="allocator_may_return_null=1:detect_leaks=0"; [ "$t" = fuzz_scene ] && asan="detect_leaks=1"
+  # The HDF5 targets run in fork mode (-fork=1 -ignore_*), so that one of libhdf5's own crashes
+  # does not end the run: every crashing input is kept. The scene fuzzer runs in one process
+  # (ten times the executions; its first crash ends it).
+  mode=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
+  [ "$t" = fuzz_scene ] && mode=()
   echo "== $t for $secs s (seeds: ${seeds#$here/})"
-  # -fork=1 with -ignore_*: one crash does not end the run; every crashing input is kept.
   set +e
   CHUTELAB_FUZZ_TMP="$scratch" ASAN_OPTIONS="$asan" UBSAN_OPTIONS=print_stacktrace=1 \
-    "$build/$t" -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 -max_total_time="$secs" \
+    "$build/$t" "${mode[@]}" -print_final_stats=1 -max_total_time="$secs" \
     -timeout=20 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$build/crashes/$t/" "${extra[@]}" \
     "$build/corpus/$t" "$seeds" >"$build/$t.log" 2>&1
   set -e
-  grep -E "^#[0-9]+: cov:" "$build/$t.log" | tail -1 || true
+  grep -E "^#[0-9]+: cov:|^#[0-9]+ +DONE|stat::number_of_executed_units" "$build/$t.log" | tail -2 || true
   crashes=$(find "$build/crashes/$t" -type f | wc -l)
   echo "   crashing inputs kept: $crashes (in build-fuzz/crashes/$t/)"
   # Triage: where each crash happens (the first frames of its stack).

@@ -95,10 +95,9 @@ RunStart start_fresh(const RunArgs& a) {
   check_input_files(r.scene);
   r.dir = a.out.empty() ? "runs/" + r.scene.name() : a.out;
   prepare_run_folder(r.dir, a.force, output_estimate(r.scene, r.cfg));  // refuses to overwrite
-  if (a.force) {  // a forced new run must not leave an old run's checkpoints behind
-    for (const auto& f : list_checkpoints(RunCheckpoints::folder(r.dir))) fs::remove(f);
-    prune_checkpoints(RunCheckpoints::folder(r.dir), 0);
-  }
+  // A forced new run must not leave an old run's checkpoints behind (a later --resume would
+  // continue the old run).
+  if (a.force) prune_checkpoints(RunCheckpoints::folder(r.dir), 0);
   r.threads = resolve_threads(a.threads);
   return r;
 }
