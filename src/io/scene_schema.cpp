@@ -152,6 +152,11 @@ std::vector<KeySpec> make_schema() {
        "How far below the base surface a flowing grain centre may go before the run stops"},
       {"health.max_height", K::Number, "1000.0", 1.0, 1e7, "d",
        "How far above the base surface a grain may go before the run stops"},
+      // ---- checkpoints (docs/reliability.md) ----
+      {"checkpoint.interval", K::Number, "50.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between checkpoints in <run>/checkpoints/ (0 = only when interrupted "
+       "by SIGINT / SIGTERM)"},
+      {"checkpoint.keep", K::Integer, "3", 1, 1000, "", "Newest checkpoints kept; older ones are deleted"},
   };
 }
 }  // namespace
