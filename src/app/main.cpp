@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   chute::add_compare_command(app);
   chute::add_render_commands(app);
   chute::add_plot_command(app);
+  chute::add_convert_command(app);
+  chute::add_bench_commands(app);
   chute::add_live_command(app);
   chute::add_sweep_command(app);
   try {
