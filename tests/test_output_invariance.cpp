@@ -30,7 +30,7 @@ std::vector<std::string> output_settings(bool on, std::vector<std::string>* enab
   const std::vector<Opt> opts = {
       {"checkpoint.interval", "0.3", "0"},        {"health.interval", "0.05", "1e6"},
       {"profiles.enabled", "true", "false"},      {"profiles.interval", "0.05", "1e4"},
-      {"timeseries.interval", "0.05", "0"},       {"output.vtk_interval", "0.5", "0"},
+      {"timeseries.interval", "0.05", "1e4"},       {"output.vtk_interval", "0.5", "0"},
       {"output.snapshot_interval", "1.5", "0"},   {"output.snapshot_width", "64", "64"},
       {"output.snapshot_height", "48", "48"},
   };
