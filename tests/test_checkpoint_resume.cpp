@@ -59,16 +59,31 @@ class Resume : public ::testing::Test {
   static nlohmann::json summary(const std::string& dir) {
     return nlohmann::json::parse(read_file(dir + "/summary.json"));
   }
-  // The final state and the physics in summary.json are those of the uninterrupted run.
+  // The final state, every other output file and everything in summary.json but wall-clock
+  // facts are those of the uninterrupted run (observers' results included: their accumulators
+  // came back from the checkpoint).
   static void expect_same_as_reference(const std::string& dir) {
     ASSERT_TRUE(fs::exists(dir + "/final_state.h5"));
     EXPECT_GT(h5_dataset_count(ref + "/final_state.h5"), 15u);
-    EXPECT_EQ(h5_differences(ref + "/final_state.h5", dir + "/final_state.h5"), "");
-    const auto a = summary(ref), b = summary(dir);
-    for (const char* k : {"steps", "time", "neighbor_builds", "final_kinetic_energy", "final_rotational_energy",
-                          "stages", "N_flowing", "N_base", "z_base", "health"})
-      EXPECT_EQ(a[k], b[k]) << k;
+    std::size_t files = 0;
+    for (auto& e : fs::recursive_directory_iterator(ref)) {
+      const std::string rel = fs::relative(e.path(), ref).string();
+      if (!e.is_regular_file() || rel == "summary.json" || rel.rfind("checkpoints", 0) == 0) continue;
+      ++files;
+      const std::string mine = dir + "/" + rel;
+      ASSERT_TRUE(fs::exists(mine)) << rel << " missing after the resume";
+      if (e.path().extension() == ".h5") EXPECT_EQ(h5_differences(e.path().string(), mine), "") << rel;
+      else EXPECT_TRUE(read_file(e.path().string()) == read_file(mine)) << rel << " differs";
+    }
+    EXPECT_GE(files, 2u);  // final_state.h5 and scene.toml at least
+    auto a = summary(ref), b = summary(dir);
     EXPECT_GE(b["resumes"].get<int>(), 1);
+    for (const char* k : {"wall_s", "particle_steps_per_s", "memory_bytes_per_grain", "resumes", "base_source",
+                          "base_build_s"}) {
+      a.erase(k);
+      b.erase(k);
+    }
+    EXPECT_EQ(a, b) << "summary.json differs:\n" << nlohmann::json::diff(a, b).dump(1);
   }
   // A run of the reference scene in its own folder, stopped by sig once it has written its
   // first checkpoint (plus delay_s). Returns the exit code; killed_early when it finished first.

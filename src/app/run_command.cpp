@@ -52,6 +52,7 @@ int check_scene(const std::string& path, const std::vector<std::string>& sets) {
   try {
     Scene s = Scene::from_file(path, sets);
     ChuteConfig c = chute_config(s);
+    apply_convergence_ends(s, c.stages);
     check_input_files(s);
     std::printf("%s: valid\n", path.c_str());
     std::printf("  box %.4g x %.4g d, H = %.4g d -> %zu flowing grains on a %.4g d bumpy base\n",
@@ -92,6 +93,7 @@ RunStart start_fresh(const RunArgs& a) {
   if (a.scene.empty()) throw SceneError("", "a scene file is required (or --resume RUN_DIR)");
   r.scene = Scene::from_file(a.scene, a.sets);
   r.cfg = chute_config(r.scene);
+  apply_convergence_ends(r.scene, r.cfg.stages);
   check_input_files(r.scene);
   r.dir = a.out.empty() ? "runs/" + r.scene.name() : a.out;
   prepare_run_folder(r.dir, a.force, output_estimate(r.scene, r.cfg));  // refuses to overwrite
@@ -114,6 +116,7 @@ RunStart start_resumed(const RunArgs& a) {
   const RunRecord& rec = r.checkpoint->run();
   r.scene = Scene::from_resolved(rec.scene_toml);
   r.cfg = chute_config(r.scene);
+  apply_convergence_ends(r.scene, r.cfg.stages);  // the same stages as the run had
   if (static_cast<std::size_t>(rec.stage) >= r.cfg.stages.size())
     throw ResumeError("checkpoint '" + r.checkpoint->path() + "' refused: its stage " + std::to_string(rec.stage) +
                       " is past the scene's " + std::to_string(r.cfg.stages.size()) + " stages");
@@ -207,12 +210,9 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     log("run " + scene.name() + ": " + std::to_string(n_flowing) + " flowing + " + std::to_string(n_base) +
         " base grains, dt = " + std::to_string(cfg.model.dt) + ", " + std::to_string(threads) +
         " thread(s) -> " + dir);
-    runner.set_judge(
-        [n = double(n_flowing)](const Stage& st, const Snapshot& s) {
-          // Without the regime classifier, "arrested" means negligible kinetic energy.
-          return st.until == StageEnd::Arrested && n > 0 && kinetic_energy(s.grains) / n < 1e-5;
-        },
-        1.0);
+    // The judge reads the observers' state only, which a checkpoint restores (load_all above).
+    const JudgeSpec judge = make_stage_judge(observers, scene);
+    runner.set_judge(judge.judge, judge.check_interval);
     RunCheckpoints checkpoints(dir, static_cast<std::size_t>(scene.integer("checkpoint.keep")), record, *engine, cobs);
     const double ck_dt = scene.num("checkpoint.interval");
     runner.set_checkpoint([&](const RunnerPosition& p) { checkpoints.write(p); },
