@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libhdf5-dev libvtk9-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libopenmpi-dev openmpi-bin
   libosmesa6-dev ffmpeg
+  zlib1g-dev  # CRC-32 of checkpoint seals (io/file_seal; also pulled in by libhdf5-dev)
   libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core  # off-screen rendering (render/)
 )
 missing=()

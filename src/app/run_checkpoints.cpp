@@ -87,7 +87,7 @@ std::unique_ptr<CheckpointReader> open_resume_checkpoint(const std::string& run_
   const auto all = list_checkpoints(RunCheckpoints::folder(run_dir));
   if (all.empty())
     throw ResumeError("run folder '" + run_dir + "' has no checkpoint to resume from (" +
-                      RunCheckpoints::folder(run_dir) + "/ckpt-*.h5); start the run again");
+                      RunCheckpoints::folder(run_dir) + "/ckpt-*.h5); start the run again with --force");
   // The newest is used or refused, never skipped: an atomic write cannot leave a damaged
   // newest checkpoint, so one that is damaged needs a person's look (docs/reliability.md).
   std::unique_ptr<CheckpointReader> r;
