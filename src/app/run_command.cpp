@@ -116,11 +116,7 @@ RunStart start_resumed(const RunArgs& a) {
   const RunRecord& rec = r.checkpoint->run();
   r.scene = Scene::from_resolved(rec.scene_toml);
   r.cfg = chute_config(r.scene);
-<<<<<<< HEAD
-  apply_convergence_ends(r.scene, r.cfg.stages);
-=======
   apply_convergence_ends(r.scene, r.cfg.stages);  // the same stages as the run had
->>>>>>> reliability
   if (static_cast<std::size_t>(rec.stage) >= r.cfg.stages.size())
     throw ResumeError("checkpoint '" + r.checkpoint->path() + "' refused: its stage " + std::to_string(rec.stage) +
                       " is past the scene's " + std::to_string(r.cfg.stages.size()) + " stages");
@@ -214,10 +210,7 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     log("run " + scene.name() + ": " + std::to_string(n_flowing) + " flowing + " + std::to_string(n_base) +
         " base grains, dt = " + std::to_string(cfg.model.dt) + ", " + std::to_string(threads) +
         " thread(s) -> " + dir);
-<<<<<<< HEAD
-=======
     // The judge reads the observers' state only, which a checkpoint restores (load_all above).
->>>>>>> reliability
     const JudgeSpec judge = make_stage_judge(observers, scene);
     runner.set_judge(judge.judge, judge.check_interval);
     RunCheckpoints checkpoints(dir, static_cast<std::size_t>(scene.integer("checkpoint.keep")), record, *engine, cobs);
