@@ -7,9 +7,13 @@ namespace chute {
 
 void add_run_commands(CLI::App& app);   // run, check, demo
 void add_keys_command(CLI::App& app);   // keys
+void add_compare_command(CLI::App& app);  // compare
+void add_render_commands(CLI::App& app);  // render, bench-render
+void add_plot_command(CLI::App& app);     // plot
 void add_convert_command(CLI::App& app);  // convert (cmd_convert.cpp)
 void add_bench_commands(CLI::App& app);   // bench, bench-worker (cmd_bench.cpp)
 void add_live_command(CLI::App& app);   // live
+void add_sweep_command(CLI::App& app);  // sweep
 
 // Folder of the ready scenes (next to the executable's source tree or installed).
 std::string scenes_dir();

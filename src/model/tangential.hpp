@@ -30,12 +30,12 @@ struct CoulombHistory {
     const V sp = s0 - s0.dot(g.n) * g.n;
     const T t2 = sp.squaredNorm();
     V s = sp * choose(t2 > 0.0, lane_sqrt(s2 / t2), T(1.0));  // s2 = 0 implies sp = 0
+    const V s_rot = s;
     s += g.vt * g.dt;
     const T gt = gamma_t * g.meff;
     V ft = -k_t * s - gt * g.vt;
     const T limit = mu * lane_abs(fn);
     const T ft2 = ft.squaredNorm();
-    const T e_trial = 0.5 * k_t * s.squaredNorm();
     // Sliding: scale the force onto the Coulomb limit and re-derive the spring from it.
     const auto slide = ft2 > limit * limit;
     ft *= choose(slide, limit / lane_sqrt(ft2), T(1.0));
@@ -43,7 +43,13 @@ struct CoulombHistory {
     s = choose3(slide, s_slid, s);
     const T e_after = 0.5 * k_t * s.squaredNorm();
     out.sliding = slide;
-    out.diss_sliding = choose(slide, e_trial - e_after, T(0.0));
+    // Energy lost to the cap: the spring force's work over the step taken as velocity
+    // Verlet does (mean of the forces at both ends, so exactly zero for a sticking spring),
+    // minus the change of the spring's energy; mu|F_n||v_t| dt in steady sliding. (Counting
+    // the trial spring energy removed instead over-counts by 1/2 k_t |v_t dt|^2 per step:
+    // 5-10 % of the friction loss at dt = t_c/25, seen as an energy balance off by that.)
+    const T work = 0.5 * k_t * (s_rot + s).dot(g.vt) * g.dt;
+    out.diss_sliding = choose(slide, work - (e_after - 0.5 * k_t * s_rot.squaredNorm()), T(0.0));
     out.diss_tangential = gt * g.vt.squaredNorm() * g.dt;
     out.elastic += e_after;
     out.ft = ft;
