@@ -176,10 +176,12 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
     double dn = 0, dtg = 0, dsl = 0, el = 0;
     if constexpr (Record) S.records.clear();
     std::size_t k0 = 0;
-    if constexpr (Update && !Record) {
+    // Record steps run this same loop (only writing records besides), so recording a step
+    // never changes its forces: output must not change the trajectory.
+    if constexpr (Update) {
       constexpr std::size_t LANES = Pack::size();
       using V3 = Vec3T<Pack>;
-      Pack an(0.0), at(0.0), as(0.0);
+      Pack an(0.0), at(0.0), as(0.0), ael(0.0);
       for (; k0 + LANES <= nk; k0 += LANES) {
         alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], i3[LANES], j3[LANES], p3[LANES];
         for (std::size_t l = 0; l < LANES; ++l) {
@@ -237,12 +239,44 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
           deposit(std::size_t(ii[l]), std::size_t(jj[l]), Vec3(fo[0][l], fo[1][l], fo[2][l]),
                   Vec3(to[0][l], to[1][l], to[2][l]));
         }
+        if constexpr (Record) {
+          ael += res.elastic;
+          alignas(64) double nv[3][LANES], fv[3][LANES], fnv[LANES], ov[LANES], pn[LANES], pt[LANES], ps[LANES];
+          for (int c = 0; c < 3; ++c) {
+            geo.n[c].copy_to(nv[c], stdx::vector_aligned);
+            res.ft[c].copy_to(fv[c], stdx::vector_aligned);
+          }
+          res.fn.copy_to(fnv, stdx::vector_aligned);
+          geo.overlap.copy_to(ov, stdx::vector_aligned);
+          res.diss_normal.copy_to(pn, stdx::vector_aligned);
+          res.diss_tangential.copy_to(pt, stdx::vector_aligned);
+          res.diss_sliding.copy_to(ps, stdx::vector_aligned);
+          for (std::size_t l = 0; l < LANES; ++l) {
+            const std::int32_t p = pi[l], i = ii[l];
+            ContactRecord c;
+            c.i = i;
+            c.j = jj[l];
+            c.sx = SX[p];
+            c.sy = SY[p];
+            c.sliding = res.sliding[l];
+            c.fn = fnv[l];
+            c.n = Vec3(nv[0][l], nv[1][l], nv[2][l]);
+            c.ft = Vec3(fv[0][l], fv[1][l], fv[2][l]);
+            c.overlap = ov[l];
+            c.point = X[i] - (R[i] - 0.5 * c.overlap) * c.n;
+            c.power_sliding = ps[l] / dt;
+            c.power_normal = pn[l] / dt;
+            c.power_tangential = pt[l] / dt;
+            S.records.push_back(c);
+          }
+        }
       }
       dn = stdx::reduce(an);
       dtg = stdx::reduce(at);
       dsl = stdx::reduce(as);
+      if constexpr (Record) el = stdx::reduce(ael);
     }
-    // One contact at a time: the remainder of the packs, setup evaluations and record steps.
+    // One contact at a time: the remainder of the packs and setup evaluations.
     for (std::size_t k = k0; k < nk; ++k) {
       const std::int32_t p = PAIR[k];
       const std::int32_t i = GI[k];
