@@ -111,6 +111,10 @@ void Engine::evaluate_setup() {
 // only needed once the sum of those bounds exceeds skin/2. Steps between two rebuilds run in
 // one parallel region with two barriers per step; results do not depend on how steps are
 // split into calls.
+// Relative margin below skin/2 at which the displacement bound asks for the exact rebuild
+// test: far above the rounding of either sum (~1e-10 relative over 1e5 steps).
+constexpr double kBoundMargin = 1e-6;
+
 template <class L>
 void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
@@ -161,11 +165,16 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   };
   // After a drift: gravity's work (threads in order) and the rebuild decision, the same in
   // every thread. `bound` is that thread's copy of drift_bound_.
+  // The bound is summed in floating point, the displacements too: the exact test runs a
+  // little before the bound reaches skin/2, so rounding can never skip a rebuild that the
+  // exact test would make (the decision then equals the exact test, whatever the bound's
+  // history: after a restart, or with steps split into calls differently).
+  const double bound_limit = half_skin * (1.0 - kBoundMargin);
   auto after_drift = [&](double& bound) {
     double vmax2 = 0.0;
     for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, slots_[t].vmax2);
     bound += std::sqrt(vmax2) * dt;
-    return bound > half_skin;
+    return bound > bound_limit;
   };
   auto add_gravity_work = [&] {
     for (int t = 0; t < T; ++t) tally_.gravity_work += slots_[t].gw;
