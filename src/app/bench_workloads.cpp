@@ -95,7 +95,10 @@ theta_deg = 24.0
     b.scene = paper("bench-paper-h20-k0", "5.6e6");
     b.theta_deg = 24.0;
     b.start_from = "paper_h20_k0_100";
-    b.prep = {{1.0, 0.3}};
+    // Straight from k0/100 to k0 the soft overlaps spring back at 100x the force and throw the
+    // bed into the air (0.3 tau after the switch only ~350 contacts were left of ~12,000): a
+    // step through k0/10 and 1.5 tau at k0 let it land again as a dense flow.
+    b.prep = {{0.1, 1.0}, {1.0, 1.5}};
     b.steps = 4000;
     b.quick_steps = 800;
     b.ke_every = 200;
@@ -200,9 +203,11 @@ std::string prepare_workload_state(const BenchWorkload& w, const std::vector<Ben
     for (std::int64_t done = 0; done < steps; done += chunk) {
       e->advance(std::min(chunk, steps - done));
       char buf[160];
-      std::snprintf(buf, sizeof buf, "  k_n x %.3g: t = %.2f / %.2f, kinetic energy per grain %.4g", st.k_factor,
-                    double(std::min(done + chunk, steps)) * m.dt, st.duration,
-                    kinetic_energy(e->grains()) / double(e->grains().size()));
+      std::size_t touching = 0;
+      for (auto c : e->pairs().touching) touching += c;
+      std::snprintf(buf, sizeof buf, "  k_n x %.3g: t = %.2f / %.2f, kinetic energy per grain %.4g, %zu contacts",
+                    st.k_factor, double(std::min(done + chunk, steps)) * m.dt, st.duration,
+                    kinetic_energy(e->grains()) / double(e->grains().size()), touching);
       log(buf);
     }
   }
