@@ -134,6 +134,15 @@ void parse_lammps_log(const std::string& text, TimedRun& r) {
       in_thermo = false;
       continue;
     }
+    // "97.3% CPU use with 2 MPI tasks x 1 OpenMP threads" (LAMMPS; LIGGGHTS does not say):
+    // on a shared machine CPU time is the steadier measure of work.
+    if (line.find("% CPU use with") != std::string::npos) {
+      double pct = 0;
+      int tasks = 0, threads = 0;
+      if (std::sscanf(line.c_str(), "%lf%% CPU use with %d MPI tasks x %d OpenMP threads", &pct, &tasks, &threads) == 3)
+        r.cpu_s = r.wall_s * pct / 100.0 * tasks * threads;
+      continue;
+    }
     if (in_thermo) {
       long long step = 0, atoms = 0;
       double ke = 0;
@@ -215,8 +224,8 @@ TimedRun run_peer(const Peer& p, const std::string& input_file, const BenchPhysi
 }
 
 TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::int64_t ke_every, int threads,
-                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s,
-                      const std::string& omp_wait_policy) {
+                      BenchOutput output, const std::string& work_dir, const std::string& tag, double timeout_s,
+                      const std::string& omp_wait_policy, int frames) {
   TimedRun r;
   r.log_file = (fs::path(work_dir) / (tag + ".log")).string();
   const std::string json = (fs::path(work_dir) / (tag + ".json")).string();
@@ -226,7 +235,9 @@ TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::in
   std::vector<std::string> argv = {exe, "bench-worker", scene_file, "--steps", std::to_string(steps),
                                    "--ke-every", std::to_string(ke_every), "--threads", std::to_string(threads),
                                    "--json", json};
-  if (observers) argv.push_back("--observers");
+  if (output != BenchOutput::None) argv.push_back("--observers");
+  if (output == BenchOutput::Vtu) argv.insert(argv.end(), {"--vtu-frames", std::to_string(frames)});
+  if (output == BenchOutput::Png) argv.insert(argv.end(), {"--png-frames", std::to_string(frames)});
   std::vector<std::string> env = {"OMP_PROC_BIND=false"};
   if (!omp_wait_policy.empty()) env.push_back("OMP_WAIT_POLICY=" + omp_wait_policy);
   const ProcResult pr = run_process(argv, r.log_file, timeout_s, env);
@@ -241,6 +252,8 @@ TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::in
     r.grains = j.at("grains").get<std::int64_t>();
     r.engine_bytes = j.at("engine_bytes").get<double>();
     r.rss_growth_kb = j.at("rss_growth_kb").get<double>();
+    r.frames = j.value("frames", std::int64_t(0));
+    r.cpu_s = j.value("cpu_s", 0.0);
     for (const auto& e : j.at("ke")) r.ke.emplace_back(e.at(0).get<std::int64_t>(), e.at(1).get<double>());
     r.ok = true;
   } catch (const std::exception& e) {

@@ -42,11 +42,13 @@ struct TimedRun {
   bool ok = false;
   std::string error;
   double wall_s = 0;           // the timed loop only (LAMMPS: "Loop time")
+  double cpu_s = 0;            // CPU time of that loop, all threads/processes (0: not reported)
   std::int64_t steps = 0, grains = 0;
   std::vector<std::pair<std::int64_t, double>> ke;  // (step, translational kinetic energy)
   long peak_rss_kb = 0;
   double engine_bytes = 0;     // ChuteLab only: Engine::memory_bytes()
   double rss_growth_kb = 0;    // ChuteLab only: resident memory added by the engine
+  std::int64_t frames = 0;     // ChuteLab only: VTU or PNG frames written (output-cost runs)
   std::string log_file;
 };
 
@@ -56,9 +58,14 @@ TimedRun run_peer(const Peer& p, const std::string& input_file, const BenchPhysi
                   const std::string& work_dir, const std::string& tag, double timeout_s,
                   const std::string& mpi_args = "");
 
-// Runs ChuteLab's worker (`chutelab bench-worker`) on a scene file.
+// What ChuteLab's worker runs besides the steps: nothing, the scene's observers (profile
+// sampling etc. at their default intervals), or those plus VTU files or PNG pictures.
+enum class BenchOutput { None, Observers, Vtu, Png };
+
+// Runs ChuteLab's worker (`chutelab bench-worker`) on a scene file. `frames`: the number of VTU
+// or PNG frames over the run (output-cost runs only).
 TimedRun run_chutelab(const std::string& scene_file, std::int64_t steps, std::int64_t ke_every, int threads,
-                      bool observers, const std::string& work_dir, const std::string& tag, double timeout_s,
-                      const std::string& omp_wait_policy = "");
+                      BenchOutput output, const std::string& work_dir, const std::string& tag, double timeout_s,
+                      const std::string& omp_wait_policy = "", int frames = 4);
 
 }  // namespace chute

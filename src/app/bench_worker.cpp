@@ -48,7 +48,17 @@ class KeTrace : public Observer {
 int bench_worker(const WorkerArgs& a) {
   try {
     const long rss0 = current_rss_kb();
-    Scene scene = Scene::from_file(a.scene);
+    // Output-cost runs: frames evenly over the timed steps (the interval is a scene key in time).
+    std::vector<std::string> sets;
+    auto every = [&](int frames) {
+      const Scene s = Scene::from_file(a.scene);
+      char b[64];
+      std::snprintf(b, sizeof b, "%.17g", double(a.steps) * chute_config(s).model.dt / frames);
+      return std::string(b);
+    };
+    if (a.vtu_frames > 0) sets.push_back("output.vtk_interval=" + every(a.vtu_frames));
+    if (a.png_frames > 0) sets.push_back("output.snapshot_interval=" + every(a.png_frames));
+    Scene scene = Scene::from_file(a.scene, sets);
     ChuteConfig cfg = chute_config(scene);
     InitialState init = prepare_initial_state(scene, cfg, a.threads, [](const std::string&) {});
     EngineOptions eo;
@@ -105,6 +115,7 @@ int bench_worker(const WorkerArgs& a) {
     auto names = nlohmann::json::array();
     for (auto& o : obs) names.push_back(o->name());
     j["observers"] = names;
+    if (a.vtu_frames > 0 || a.png_frames > 0) j["frames"] = a.vtu_frames > 0 ? a.vtu_frames : a.png_frames;
     auto trace = nlohmann::json::array();
     for (auto& [s, k] : ke.trace) trace.push_back({s, k});
     j["ke"] = trace;

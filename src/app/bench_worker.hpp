@@ -12,6 +12,8 @@ struct WorkerArgs {
   int threads = 1;
   std::string json;           // result file
   bool observers = false;     // also run the scene's observers (their cost is measured)
+  int vtu_frames = 0;         // > 0: also write this many VTU frames over the run
+  int png_frames = 0;         // > 0: also render this many PNG pictures over the run
 };
 
 int bench_worker(const WorkerArgs& a);

@@ -39,6 +39,7 @@ struct BenchArgs {
   double peer_skin = 0.0;  // 0: the same skin as ChuteLab's scene
   bool no_install = false;
   bool observers = true;
+  int output_frames = 10;  // VTU / PNG frames over an output-cost run
   double timeout_s = 600;
   // On a shared machine a waiting thread (or MPI rank) must not spin while its partner waits
   // for a core; these were the fastest settings for each code there (docs/performance.md).
@@ -66,6 +67,14 @@ Machine machine() {
   }
   m.physical = cores.empty() ? m.logical : static_cast<int>(cores.size());
   return m;
+}
+
+// The 1-minute load average: on a shared machine the timings mean little without it.
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return l;
 }
 
 double median(std::vector<double> v) {
@@ -117,7 +126,8 @@ int bench(const BenchArgs& a) {
   const int max_threads = *std::max_element(a.threads.begin(), a.threads.end());
   log("chutelab bench" + std::string(a.quick ? " --quick" : "") + ": " + mach.cpu + ", " +
       std::to_string(mach.logical) + " logical / " + std::to_string(mach.physical) + " physical cores; " +
-      std::to_string(repeats) + " repeat(s)");
+      std::to_string(repeats) + " repeat(s); load average " + std::to_string(load_average()));
+  const double load_start = load_average();
 
   // ---- the codes ----
   std::map<std::string, Peer> peers;
@@ -169,23 +179,31 @@ int bench(const BenchArgs& a) {
   // ---- the runs: repeat { workload { threads { codes, rotated } } } ----
   std::map<Key, std::vector<TimedRun>> runs;
   const std::string obs_code = "chutelab+observers";
+  // Output cost, on top of the observers: VTU files and PNG pictures, measured separately.
+  const std::string vtu_code = "chutelab+vtu", png_code = "chutelab+png";
+  const int cost_threads = a.threads.front();  // one thread: the steadiest timings when cores are shared
   const std::string obs_workload = "paper_h20_k0_100";
   for (int rep = 0; rep < repeats; ++rep)
     for (const auto& w : ws)
       for (int t : a.threads) {
         std::vector<std::string> order = codes;
-        if (a.observers && t == max_threads && w.name == obs_workload && std::count(codes.begin(), codes.end(), "chutelab"))
-          order.push_back(obs_code);
+        if (a.observers && t == cost_threads && w.name == obs_workload && std::count(codes.begin(), codes.end(), "chutelab"))
+          order.insert(order.end(), {obs_code, vtu_code, png_code});
         std::rotate(order.begin(), order.begin() + (rep + t) % order.size(), order.end());
         for (const auto& c : order) {
           const std::string tag = w.name + "-" + c + "-" + std::to_string(t) + "-r" + std::to_string(rep + 1);
           TimedRun r;
-          if (c == "chutelab" || c == obs_code)
-            r = run_chutelab(scene_file[w.name], steps[w.name], w.ke_every, t, c == obs_code, work, tag, a.timeout_s,
-                             a.omp_wait_policy);
-          else
+          if (c.rfind("chutelab", 0) == 0) {
+            const BenchOutput o = c == obs_code   ? BenchOutput::Observers
+                                  : c == vtu_code ? BenchOutput::Vtu
+                                  : c == png_code ? BenchOutput::Png
+                                                  : BenchOutput::None;
+            r = run_chutelab(scene_file[w.name], steps[w.name], w.ke_every, t, o, work, tag, a.timeout_s,
+                             a.omp_wait_policy, a.output_frames);
+          } else {
             r = run_peer(peers[c], bdir + "/" + c + ".in", phys[w.name], data[w.name], steps[w.name], w.ke_every, t,
                          work, tag, a.timeout_s, a.mpi_args);
+          }
           char line[300];
           if (r.ok)
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s",
@@ -208,12 +226,13 @@ int bench(const BenchArgs& a) {
   out["versions"] = {{"chutelab", CHUTELAB_VERSION}, {"compiler", __VERSION__}};
   for (auto& [c, p] : peers) out["versions"][c] = p.version;
   out["skipped"] = skipped;
+  out["load_average"] = {{"start", load_start}, {"end", load_average()}};
   out["note"] = "particle-steps count every grain, frozen base included (as LAMMPS counts atoms); "
                 "medians over repeats; ratio_to_lammps compares the same number of threads/processes";
   out["settings"] = {{"omp_wait_policy", a.omp_wait_policy}, {"mpi_args", a.mpi_args},
                      {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale}};
-  std::printf("\n%-17s %-18s %4s %14s %10s %9s %8s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
-              "spread", "vs LAMMPS", "RSS MB");
+  std::printf("\n%-17s %-18s %4s %14s %10s %9s %9s %9s %12s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
+              "spread", "vs LAMMPS", "RSS MB", "M p-st/CPU-s", "(vs LMP)");
   for (const auto& w : ws) {
     json jw;
     jw["title"] = w.title;
@@ -224,23 +243,26 @@ int bench(const BenchArgs& a) {
     const BenchPhysics& ph = phys[w.name];
     jw["physics"] = {{"k_n", ph.k_n}, {"k_t", ph.k_t}, {"gamma_n_per_mass", ph.gamma_n}, {"gamma_t", ph.gamma_t},
                      {"mu", ph.mu}, {"dt", ph.dt}, {"theta_deg", ph.theta_deg}, {"peer_skin", ph.skin}};
-    std::map<std::pair<std::string, int>, double> pss;
+    std::map<std::pair<std::string, int>, double> pss, cps;  // per wall second, per CPU second
     std::vector<std::string> shown = codes;
-    if (runs.count({w.name, obs_code, max_threads})) shown.push_back(obs_code);
+    for (const auto& c : {obs_code, vtu_code, png_code})
+      if (runs.count({w.name, c, cost_threads})) shown.push_back(c);
     for (const auto& c : shown)
       for (int t : a.threads) {
         const auto it = runs.find({w.name, c, t});
         if (it == runs.end()) continue;
-        std::vector<double> walls, rss, growth, ebytes;
-        std::int64_t grains = 0, nsteps = 0;
+        std::vector<double> walls, cpus, rss, growth, ebytes;
+        std::int64_t grains = 0, nsteps = 0, frames = 0;
         for (const auto& r : it->second)
           if (r.ok) {
             walls.push_back(r.wall_s);
+            if (r.cpu_s > 0) cpus.push_back(r.cpu_s);
             rss.push_back(double(r.peak_rss_kb));
             growth.push_back(r.rss_growth_kb);
             ebytes.push_back(r.engine_bytes);
             grains = r.grains;
             nsteps = r.steps;
+            frames = r.frames;
           }
         if (walls.empty()) continue;
         const double wm = median(walls);
@@ -251,7 +273,13 @@ int bench(const BenchArgs& a) {
         json jr = {{"particle_steps_per_s", p}, {"tau_per_s", double(nsteps) * ph.dt / wm}, {"wall_s", walls},
                    {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)}, {"grains", grains},
                    {"steps", nsteps}};
-        if (c == "chutelab" || c == obs_code) {
+        if (frames > 0) jr["frames"] = frames;
+        if (!cpus.empty()) {
+          jr["cpu_s"] = cpus;
+          jr["particle_steps_per_cpu_s"] = double(grains) * double(nsteps) / median(cpus);
+          cps[{c, t}] = jr["particle_steps_per_cpu_s"].get<double>();
+        }
+        if (c.rfind("chutelab", 0) == 0) {
           jr["engine_bytes_per_grain"] = median(ebytes) / double(grains);
           jr["rss_growth_bytes_per_grain"] = median(growth) * 1024.0 / double(grains);
         }
@@ -263,22 +291,50 @@ int bench(const BenchArgs& a) {
         json& jr = jw["results"][c][std::to_string(t)];
         double ratio = 0;
         if (pss.count({"lammps", t})) jr["ratio_to_lammps"] = ratio = pss[{c, t}] / pss[{"lammps", t}];
+        double cratio = 0;
+        if (cps.count({c, t}) && cps.count({"lammps", t}))
+          jr["cpu_ratio_to_lammps"] = cratio = cps[{c, t}] / cps[{"lammps", t}];
         if (t == max_threads && pss.count({c, 1}) && max_threads > 1)
           jw["results"][c]["speedup_1_to_" + std::to_string(t)] = pss[{c, t}] / pss[{c, 1}];
-        char ratio_s[16] = "-";
+        char ratio_s[16] = "-", cpu_s[16] = "-", cratio_s[16] = "-";
         if (ratio > 0) std::snprintf(ratio_s, sizeof ratio_s, "%.2fx", ratio);
-        std::printf("%-17s %-18s %4d %14.3f %10.4f %8.1f%% %8s %9.1f\n", w.name.c_str(), c.c_str(), t,
+        if (cps.count({c, t})) std::snprintf(cpu_s, sizeof cpu_s, "%.3f", cps[{c, t}] / 1e6);
+        if (cratio > 0) std::snprintf(cratio_s, sizeof cratio_s, "%.2fx", cratio);
+        std::printf("%-17s %-18s %4d %14.3f %10.4f %8.1f%% %9s %9.1f %12s %9s\n", w.name.c_str(), c.c_str(), t,
                     pss[{c, t}] / 1e6, jr["tau_per_s"].get<double>(), 100 * jr["spread"].get<double>(), ratio_s,
-                    jr["peak_rss_kb"].get<double>() / 1024.0);
+                    jr["peak_rss_kb"].get<double>() / 1024.0, cpu_s, cratio_s);
       }
     for (const auto& c : codes)
       if (jw["results"].contains(c) && jw["results"][c].contains("speedup_1_to_" + std::to_string(max_threads)))
         std::printf("%-17s %-18s speed-up 1 -> %d: %.2fx\n", w.name.c_str(), c.c_str(), max_threads,
                     jw["results"][c]["speedup_1_to_" + std::to_string(max_threads)].get<double>());
-    if (pss.count({"chutelab", max_threads}) && pss.count({obs_code, max_threads})) {
-      const double cost = 1.0 - pss[{obs_code, max_threads}] / pss[{"chutelab", max_threads}];
+    if (pss.count({"chutelab", cost_threads}) && pss.count({obs_code, cost_threads})) {
+      // From CPU time where both runs have it (steadier on a shared machine), else wall time.
+      const std::string ts = std::to_string(cost_threads);
+      const bool cpu = cps.count({"chutelab", cost_threads}) && cps.count({obs_code, cost_threads});
+      const char* basis = cpu ? "CPU" : "wall";
+      auto secs = [&](const std::string& c) {
+        const json& jr = jw["results"][c][ts];
+        if (!cpu) return jr["median_wall_s"].get<double>();
+        std::vector<double> v = jr["cpu_s"].get<std::vector<double>>();
+        return median(v);
+      };
+      const double base = secs("chutelab"), with_obs = secs(obs_code);
+      const double cost = with_obs / base - 1.0;
       jw["observer_cost_fraction"] = cost;
-      std::printf("%-17s observers of the default scene cost %.1f%% of run time\n", w.name.c_str(), 100 * cost);
+      jw["output_cost_basis"] = basis;
+      std::printf("%-17s observers of the default scene (profile sampling etc.) cost %.1f%% (%s time, %d thread)\n",
+                  w.name.c_str(), 100 * cost, basis, cost_threads);
+      // Per frame: the extra time over the observers-only run, over the frames written.
+      for (const auto& [c, what] : {std::pair{vtu_code, "VTU frame (grains + contacts)"}, std::pair{png_code, "PNG picture"}}) {
+        if (!jw["results"].contains(c) || !jw["results"][c].contains(ts)) continue;
+        const json& jr = jw["results"][c][ts];
+        if (cpu && !jr.contains("cpu_s")) continue;
+        const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, jr.value("frames", std::int64_t(1))));
+        jw[c == vtu_code ? "vtu_s_per_frame" : "png_s_per_frame"] = per;
+        std::printf("%-17s one %s costs %.3f s of %s time (%.0f steps' worth)\n", w.name.c_str(), what, per, basis,
+                    per / base * double(steps[w.name]));
+      }
     }
     // Same physics: kinetic energy of the first repeat at 1 thread/process, against LAMMPS.
     auto first_ok = [&](const std::string& c, int t) -> const TimedRun* {
@@ -314,7 +370,8 @@ int bench(const BenchArgs& a) {
       return 1;
     }
   }
-  std::printf("\nwrote %s (%.0f s in all; logs in %s)\n", a.out.c_str(), out["total_wall_s"].get<double>(), work.c_str());
+  std::printf("\nload average %.2f at the start, %.2f at the end\n", load_start, out["load_average"]["end"].get<double>());
+  std::printf("wrote %s (%.0f s in all; logs in %s)\n", a.out.c_str(), out["total_wall_s"].get<double>(), work.c_str());
   return 0;
 }
 
@@ -347,7 +404,8 @@ void add_bench_commands(CLI::App& app) {
   b->add_option("--omp-wait-policy", a->omp_wait_policy, "OMP_WAIT_POLICY of ChuteLab's runs (passive, active, or \"\" for the default)");
   b->add_option("--mpi-args", a->mpi_args, "Extra mpirun arguments for the peers' multi-process runs");
   b->add_option("--ke-check-steps", a->ke_check_steps, "Steps over which kinetic energies are compared")->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 40));
-  b->add_flag("!--no-observers", a->observers, "Skip measuring the default observers' cost");
+  b->add_flag("!--no-observers", a->observers, "Skip measuring the default observers' and the VTU/PNG output cost");
+  b->add_option("--output-frames", a->output_frames, "VTU / PNG frames over an output-cost run")->check(CLI::Range(1, 1000));
   b->callback([a] { std::exit(bench(*a)); });
 
   auto w = std::make_shared<WorkerArgs>();
@@ -359,6 +417,8 @@ void add_bench_commands(CLI::App& app) {
   wk->add_option("--threads", w->threads)->check(CLI::Range(1, 1024));
   wk->add_option("--json", w->json)->required();
   wk->add_flag("--observers", w->observers);
+  wk->add_option("--vtu-frames", w->vtu_frames)->check(CLI::Range(0, 100000));
+  wk->add_option("--png-frames", w->png_frames)->check(CLI::Range(0, 100000));
   wk->callback([w] { std::exit(bench_worker(*w)); });
 }
 
