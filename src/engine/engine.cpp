@@ -130,17 +130,30 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     Vec3* X = g_.x.data();
     Vec3* V = g_.v.data();
     Vec3* W = g_.w.data();
-    const Vec3* F = g_.f.data();
-    const Vec3* TQ = g_.t.data();
+    Vec3* F = g_.f.data();
+    Vec3* TQ = g_.t.data();
     const double* M = g_.m.data();
     const double* IM = g_.inv_m.data();
     const double* II = g_.inv_I.data();
     const std::uint8_t* FIX = g_.fixed.data();
     double gw = 0.0, vmax2 = 0.0;
+    // With one thread the kernel adds contacts straight into g.f / g.t: once a drift has used
+    // the forces, they are reset here to gravity and zero (the kernel then skips that pass).
+    // After a lone second half kick (mode 2) they stay: a call ends there, and set_gravity,
+    // snapshots and checkpoints read them.
+    const bool reset = T == 1 && mode != 2;
+    const Vec3 g = grav_;
     for (std::size_t i = b; i < e; ++i) {
       if (sum) force_sum(g_, grav_, T, buf_, i);
-      if (FIX[i]) continue;
+      if (FIX[i]) {
+        if (reset) F[i] = TQ[i] = Vec3::Zero();
+        continue;
+      }
       const Vec3 dv = half * IM[i] * F[i], dw = half * II[i] * TQ[i];
+      if (reset) {
+        F[i] = M[i] * g;
+        TQ[i] = Vec3::Zero();
+      }
       if (mode >= 1) {
         V[i] += dv;
         W[i] += dw;
@@ -220,7 +233,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       std::int64_t sl = s;
       double bound = drift_bound_;
       for (;;) {
-        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t);
+        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t, /*preset=*/true);
         if (T > 1) {
 #pragma omp barrier
         }

@@ -82,9 +82,11 @@ inline void split_by_pairs(const PairList& list, std::size_t n, int threads, For
 // at setup, springs are read as they are and nothing is written back); when Record, fills
 // S.records with the thread's touching contacts in pair order. Call force_prepare first (once
 // per list), and from inside a parallel region of `threads` threads.
+// `preset`: with one thread, g.f / g.t already hold gravity and zero (the step loop's grain pass
+// writes them once it has used the last forces), so the kernel need not clear them.
 template <class L, bool Record, bool Update>
 void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
-                  int threads, ForceBuffers& buf, int tid) {
+                  int threads, ForceBuffers& buf, int tid, bool preset = false) {
   const std::size_t n = g.size();
   constexpr int hs = L::history_size;
   const double lx = box.lx, ly = box.ly;
@@ -115,14 +117,12 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
     std::int32_t* GI = S.gi.data();
 
     // ---- A: which listed pairs touch ----
-    std::size_t nk = 0, lo = i0, hi = i1;
+    std::size_t nk = 0;
     for (std::size_t i = i0; i < i1; ++i) {
       const double xi = X[i].x(), yi = X[i].y(), zi = X[i].z(), ri = R[i];
       const std::int32_t pe = START[i + 1];
       for (std::int32_t p = START[i]; p < pe; ++p) {
         const std::int32_t j = J[p];
-        lo = std::min(lo, static_cast<std::size_t>(j));
-        hi = std::max(hi, static_cast<std::size_t>(j) + 1);
         const double dx = xi - X[j].x() - SX[p] * lx, dy = yi - X[j].y() - SY[p] * ly, dz = zi - X[j].z();
         const double rs = ri + R[j];
         const bool t = dx * dx + dy * dy + dz * dz < rs * rs;
@@ -148,13 +148,13 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
     if (threads == 1) {
       F = g.f.data();
       T = g.t.data();
-      for (std::size_t i = 0; i < n; ++i) {
-        F[i] = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav);
-        T[i] = Vec3::Zero();
-      }
+      if (!preset)
+        for (std::size_t i = 0; i < n; ++i) {
+          F[i] = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav);
+          T[i] = Vec3::Zero();
+        }
     } else {
-      S.lo = lo;
-      S.hi = hi;
+      const std::size_t lo = S.lo, hi = S.hi;
       if (S.F.size() < hi - lo) {
         S.F.resize(hi - lo);
         S.T.resize(hi - lo);
@@ -335,10 +335,21 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
   }
 }
 
-// Sizes the per-thread buffers and splits the grains among threads (call once per list).
+// Sizes the per-thread buffers, splits the grains among threads and finds the range of grains
+// each thread's pairs touch (its force buffer), once per list rather than at every step.
 inline void force_prepare(const Grains& g, const PairList& list, int threads, ForceBuffers& buf) {
   if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
   detail::split_by_pairs(list, g.size(), threads, buf);
+  for (int t = 0; t < threads; ++t) {
+    ThreadScratch& S = buf.th[t];
+    std::size_t lo = S.begin, hi = S.end;
+    for (auto p = list.start[S.begin]; p < list.start[S.end]; ++p) {
+      lo = std::min(lo, static_cast<std::size_t>(list.j[p]));
+      hi = std::max(hi, static_cast<std::size_t>(list.j[p]) + 1);
+    }
+    S.lo = lo;
+    S.hi = hi;
+  }
 }
 
 // With several threads: grain i's force and torque, summed over the thread buffers in thread
