@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "app/sweep_plots.hpp"
 #include "app/sweep_mpi.hpp"
 #include "sweep_test_util.hpp"
 
@@ -119,6 +120,10 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   EXPECT_EQ(local[1].at("mu"), "0.5");
   EXPECT_NE(local[0].at("final_kinetic_energy"), local[1].at("final_kinetic_energy"));  // μ matters
   EXPECT_TRUE(fs::exists(t.dir / "local" / "zeta.csv"));
+  if (chute::sweep_plots_available()) {  // the mu-effect figure's panels, issue 10's included
+    EXPECT_TRUE(fs::exists(t.dir / "local" / "plots" / "zeta_over_max.png"));
+    EXPECT_TRUE(fs::exists(t.dir / "local" / "plots" / "dissipation_vs_mu.png"));
+  }
   const auto fig = nlohmann::json::parse(read(t.dir / "local" / "figure.json"));
   EXPECT_EQ(fig["runs"].size(), 4u);
   EXPECT_NE(fig["title"].get<std::string>().find("fidelity preview"), std::string::npos);

@@ -3,7 +3,9 @@
 // render/ is a separate library (VTK); without it the sweep still writes its data.
 #if __has_include("run_plots.hpp")
 #define CHUTELAB_SWEEP_PLOTS 1
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -103,6 +105,88 @@ Figure zeta_figure(const nlohmann::json& fig, const SweepTable& z) {
   return f;
 }
 
+// Issue 10's panel: the paper infers the frictional dissipation from ζ = ⟨χ⟩⟨Z_c⟩ (times μ);
+// the runs measure it. Left: measured dissipation by mechanism per unit base area, with the
+// gravity power it must balance. Right: the shapes compared, each curve over its own maximum, so
+// the reader sees whether μ⟨χ⟩⟨Z_c⟩ tracks the measured sliding dissipation; and the sliding share.
+Figure dissipation_figure(const std::vector<RunData>& runs) {
+  struct Row {
+    double mu, slide, slide_err, normal, normal_err, gravity, proxy;
+  };
+  std::map<double, std::vector<Row>> by_theta;  // one series per angle
+  for (const auto& r : runs) {
+    const auto& s = r.summary;
+    Row w{summary_number(s, "mu"),
+          summary_number(s, "dissipation.sliding"),
+          summary_number(s, "dissipation.errors.sliding"),
+          summary_number(s, "dissipation.normal"),
+          summary_number(s, "dissipation.errors.normal"),
+          summary_number(s, "dissipation.gravity_power"),
+          summary_number(s, "mu") * summary_number(s, "averages.chi") * summary_number(s, "averages.Zc")};
+    if (!std::isfinite(w.mu)) continue;
+    by_theta[summary_number(s, "theta_deg")].push_back(w);
+  }
+  Panel a, b;
+  a.x_title = b.x_title = "μ";
+  a.y_title = "power per unit base area (m g^1.5 d^-1.5)";
+  b.y_title = "over its maximum / share";
+  a.legend = b.legend = true;
+  std::size_t k = 0;
+  auto format_number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  auto band = [](Curve& c, double y, double e) {
+    c.lo.push_back(std::isfinite(e) ? y - e : y);
+    c.hi.push_back(std::isfinite(e) ? y + e : y);
+  };
+  for (auto& [theta, rows] : by_theta) {
+    std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.mu < y.mu; });
+    const std::string at = by_theta.size() > 1 ? " (θ = " + format_number(theta) + "°)" : "";
+    Curve slide, normal, gravity, slide_n, proxy_n, share;
+    double max_slide = 0, max_proxy = 0;
+    for (const Row& w : rows) {
+      max_slide = std::max(max_slide, std::isfinite(w.slide) ? w.slide : 0.0);
+      max_proxy = std::max(max_proxy, std::isfinite(w.proxy) ? w.proxy : 0.0);
+    }
+    for (const Row& w : rows) {
+      for (Curve* c : {&slide, &normal, &gravity, &slide_n, &proxy_n, &share}) c->x.push_back(w.mu);
+      slide.y.push_back(w.slide);
+      band(slide, w.slide, w.slide_err);
+      normal.y.push_back(w.normal);
+      band(normal, w.normal, w.normal_err);
+      gravity.y.push_back(w.gravity);
+      slide_n.y.push_back(max_slide > 0 ? w.slide / max_slide : NAN);
+      proxy_n.y.push_back(max_proxy > 0 ? w.proxy / max_proxy : NAN);
+      share.y.push_back(w.slide / (w.slide + w.normal));
+    }
+    slide.label = "Coulomb sliding" + at;
+    normal.label = "normal damping" + at;
+    gravity.label = "gravity power" + at;
+    slide_n.label = "sliding dissipation / max" + at;
+    proxy_n.label = "μ⟨χ⟩⟨Z_c⟩ / max" + at;
+    share.label = "sliding share of dissipation" + at;
+    for (Curve* c : {&slide, &normal, &gravity, &slide_n, &proxy_n, &share}) c->points = true;
+    slide.colour = slide_n.colour = curve_colour(k);
+    normal.colour = share.colour = curve_colour(k + 1);
+    gravity.colour = proxy_n.colour = curve_colour(k + 2);
+    gravity.line = false;
+    share.lo.clear(), share.hi.clear();
+    a.curves.insert(a.curves.end(), {slide, normal, gravity});
+    b.curves.insert(b.curves.end(), {slide_n, proxy_n, share});
+    k += 3;
+  }
+  a.empty_note = b.empty_note = "no dissipation in these runs' summaries";
+  Figure f;
+  f.title = "measured dissipation by mechanism against the paper's proxy μ⟨χ⟩⟨Z_c⟩";
+  f.columns = 2;
+  f.panels = {a, b};
+  f.width = 1800;
+  f.height = 800;
+  return f;
+}
+
 }  // namespace
 #endif
 
@@ -163,7 +247,10 @@ std::vector<std::string> draw_sweep_plots(const SweepSpec& s, const nlohmann::js
     const std::vector<RunData>& runs = s.figure == SweepFigure::MuEffect && !shown.empty() ? shown : all;
     draw(parameter_figure(runs, summary_parameter(s.plot.x), q), "averages_vs_" + summary_parameter(s.plot.x) + ".png");
   }
-  if (s.figure == SweepFigure::MuEffect) draw(zeta_figure(fig, zeta), "zeta_over_max.png");
+  if (s.figure == SweepFigure::MuEffect) {
+    draw(zeta_figure(fig, zeta), "zeta_over_max.png");
+    draw(dissipation_figure(all), "dissipation_vs_mu.png");
+  }
 #else
   (void)s, (void)fig, (void)theta_stop, (void)zeta, (void)out_dir;
   if (notes) notes->push_back("plots not drawn: this build has no render/ library; figure.json and the tables hold their data");
