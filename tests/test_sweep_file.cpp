@@ -160,6 +160,23 @@ TEST(SweepSpec, ThePaperSweepsAreValidAndDocumented) {
   for (auto& k : sweep_keys()) EXPECT_NE(doc.find("| `" + k.path + "` |"), std::string::npos) << k.path;
 }
 
+TEST(SweepSpec, TheReproductionSweepsAreValidAndReduced) {
+  // scenes/reproduction made docs/reproduction.md: each point valid, and the fidelity line says
+  // it is the adjusted fast preset at n_c = 20 (what the doc states).
+  const fs::path dir = fs::path(CHUTELAB_SCENES) / "reproduction";
+  const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 42}, {"profiles_theta.toml", 5},
+                                                     {"profiles_height.toml", 5}, {"profiles_stiffness.toml", 3},
+                                                     {"mu_effect.toml", 9},       {"mu_angles.toml", 10}};
+  Tmp t;
+  for (auto& [file, n] : points) {
+    const SweepSpec s = SweepSpec::from_file((dir / file).string());
+    EXPECT_EQ(s.points.size(), n) << file;
+    EXPECT_NE(s.fidelity_text().find("n_c 20"), std::string::npos) << file << ": " << s.fidelity_text();
+    for (auto& p : plan_sweep(s, (t.dir / "none").string(), false, 1))
+      EXPECT_NE(p.action, PointAction::Invalid) << file << ": " << p.error;
+  }
+}
+
 TEST(SweepTable, GathersWhateverResultsEachRunHas) {
   Tmp t;
   write(t.dir / "tiny.toml", kTinyScene);
