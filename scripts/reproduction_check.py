@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""Checks the paper's statements against the reproduction sweeps (docs/reproduction.md).
+
+Usage: python3 scripts/reproduction_check.py SWEEPS_DIR
+SWEEPS_DIR holds the output folders of the sweeps in scenes/reproduction/ (one folder per sweep
+file, named after it: mu_effect/, profiles_theta/, ...), as `chutelab sweep FILE --out DIR/NAME`
+writes them. Prints one markdown table row per statement: figure, statement, what was measured,
+verdict. Standard library only; it reads the sweeps' table.csv and each run's profiles.csv.
+"""
+import csv
+import math
+import os
+import sys
+
+ROOT = sys.argv[1] if len(sys.argv) > 1 else "sweeps"
+
+
+def num(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def table(sweep):
+    p = os.path.join(ROOT, sweep, "table.csv")
+    if not os.path.exists(p):
+        return []
+    with open(p) as f:
+        return [r for r in csv.DictReader(f) if r.get("status") == "ok"]
+
+
+def profile(sweep, point):
+    p = os.path.join(ROOT, sweep, point, "profiles.csv")
+    cols = {}
+    if not os.path.exists(p):
+        return cols
+    with open(p) as f:
+        for r in csv.DictReader(f):
+            for k, v in r.items():
+                cols.setdefault(k, []).append(num(v))
+    return cols
+
+
+def at(prof, col, z0, z1):
+    """Mean of a profile column over z0 <= z < z1 (bins with data)."""
+    vals = [v for z, v in zip(prof.get("z", []), prof.get(col, [])) if z0 <= z < z1 and not math.isnan(v)]
+    return sum(vals) / len(vals) if vals else math.nan
+
+
+def fmt(x, n=3):
+    return "nan" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{n}g}"
+
+
+rows = []
+
+
+def state(fig, text, measured, ok):
+    verdict = {True: "supported", False: "not supported", None: "undecided"}[ok]
+    rows.append(f"| {fig} | {text} | {measured} | {verdict} |")
+
+
+def by(rows_, key):
+    return sorted(rows_, key=lambda r: num(r[key]))
+
+
+def monotone(xs, sign):
+    return all(sign * (b - a) >= 0 for a, b in zip(xs, xs[1:]))
+
+
+# ---- Fig. 2: phase diagram ------------------------------------------------------------------
+pd = table("phase_diagram")
+if pd:
+    ts = []
+    p = os.path.join(ROOT, "phase_diagram", "theta_stop.csv")
+    if os.path.exists(p):
+        with open(p) as f:
+            ts = [(num(r["H"]), num(r["theta_stop"])) for r in csv.DictReader(f)]
+    ts = [t for t in ts if not math.isnan(t[1])]
+    flows = {}
+    for r in pd:
+        flows.setdefault(num(r["H"]), []).append((num(r["theta_deg"]), r.get("flow", "")))
+    both = sum(1 for h, v in flows.items() if {"arrested"} & {f for _, f in v} and {f for _, f in v} - {"arrested"})
+    state("2", "below θ_stop(H) no sustained flow, above it steady flow",
+          f"{both} of {len(flows)} heights have both arrested and flowing points; θ_stop: " +
+          ", ".join(f"H {fmt(h)}: {fmt(t)}°" for h, t in ts), both >= len(flows) - 1 if flows else None)
+    if len(ts) >= 3:
+        th = [t for _, t in sorted(ts)]
+        state("2", "θ_stop decreases as H grows (the boundary's shape)", "θ_stop from " + fmt(th[0]) + "° to " +
+              fmt(th[-1]) + "°", monotone(th, -1))
+
+# ---- Figs. 3-7 (a): theta sweep at H = 50 --------------------------------------------------
+th = by(table("profiles_theta"), "theta_deg")
+if th:
+    profs = {r["point"]: profile("profiles_theta", r["point"]) for r in th}
+    spread = []
+    for r in th:
+        pr, hm = profs[r["point"]], num(r["H_measured"])
+        vals = [v for z, v in zip(pr["z"], pr["phi"]) if 5 <= z <= hm - 5]
+        m = sum(vals) / len(vals)
+        spread.append(math.sqrt(sum((v - m) ** 2 for v in vals) / len(vals)) / m)
+    state("3a", "φ nearly constant in the bulk (H = 50)", "rms variation of φ over 5 d < z < H−5 d: " +
+          ", ".join(f"{fmt(100 * s, 2)} %" for s in spread), max(spread) < 0.02)
+    pb = [num(r["phi_bulk"]) for r in th]
+    state("3a", "bulk φ decreases slightly as θ increases", "φ_bulk " + " → ".join(fmt(v, 4) for v in pb) +
+          f" for θ = {th[0]['theta_deg']}–{th[-1]['theta_deg']}°", pb[-1] < pb[0])
+    r2 = [num(r["bagnold.r2"]) for r in th]
+    state("4a", "V_x well fitted by Bagnold's profile", "R² " + ", ".join(fmt(v, 4) for v in r2),
+          min(r2[1:]) > 0.98)
+    A = [num(r["bagnold.A"]) for r in th]
+    state("4a", "A(θ) increases with θ", "A = " + ", ".join(fmt(v) for v in A), monotone(A, 1))
+    tz = [num(r["T_max_z"]) for r in th]
+    state("5a", "T has a maximum a few d above the base", "z(T_max) = " + ", ".join(fmt(v) for v in tz) + " d",
+          all(0.5 <= v <= 8 for v in tz))
+    zc = [num(r["averages.Zc"]) for r in th]
+    state("6a", "Z_c lower at higher θ", "⟨Z_c⟩ " + " → ".join(fmt(v) for v in zc), monotone(zc, -1))
+    dec = []
+    for r in th:
+        pr, hm = profs[r["point"]], num(r["H_measured"])
+        dec.append((at(pr, "Zc", 2, 6), at(pr, "Zc", hm - 8, hm - 4)))
+    state("6a", "Z_c decreases from the base towards the surface", "Z_c at 2–6 d vs 4–8 d below the surface: " +
+          ", ".join(f"{fmt(a)}/{fmt(b)}" for a, b in dec), all(a > b for a, b in dec))
+    chi = []
+    for r in th:
+        pr, hm = profs[r["point"]], num(r["H_measured"])
+        chi.append((at(pr, "chi", 1, 5), at(pr, "chi", hm - 8, hm - 3)))
+    state("7a", "χ increases from the base towards the surface", "χ at 1–5 d vs 3–8 d below the surface: " +
+          ", ".join(f"{fmt(a)}/{fmt(b)}" for a, b in chi), all(a < b for a, b in chi))
+    top = chi[-1][1]
+    state("7a", "χ ≈ 0.6 near the surface at large θ", f"θ = {th[-1]['theta_deg']}°: χ = {fmt(top)} at 3–8 d below the surface",
+          abs(top - 0.6) < 0.1)
+
+# ---- Figs. 3-7 (b): height sweep at theta = 24 ---------------------------------------------
+hs = by(table("profiles_height"), "H")
+if hs:
+    profs = {r["point"]: profile("profiles_height", r["point"]) for r in hs}
+    pb = [num(r["phi_bulk"]) for r in hs]
+    m = sum(pb) / len(pb)
+    state("3b", "H does not alter the bulk φ", "φ_bulk = " + ", ".join(fmt(v, 4) for v in pb) +
+          f" (spread {fmt(100 * (max(pb) - min(pb)) / m, 2)} %)", (max(pb) - min(pb)) / m < 0.01)
+    tz = [num(r["T_max_z"]) for r in hs]
+    tze = [num(r["T_max_z_err"]) for r in hs]
+    state("5b", "position of the T maximum independent of H", "z(T_max) = " +
+          ", ".join(f"{fmt(v)}±{fmt(e, 2)}" for v, e in zip(tz, tze)) + " d", max(tz) - min(tz) < 2.0)
+    T = [num(r["averages.T"]) for r in hs]
+    state("5b", "T increases with H", "⟨T⟩ = " + ", ".join(fmt(v) for v in T), monotone(T, 1))
+    z10 = [at(profs[r["point"]], "Zc", 8, 12) for r in hs]
+    state("6b", "Z_c at a given height increases with H", "Z_c at z = 8–12 d: " + ", ".join(fmt(v) for v in z10),
+          monotone(z10[1:], 1) if len(z10) > 2 else None)
+    mid = [at(profs[r["point"]], "chi", 0.4 * num(r["H_measured"]), 0.6 * num(r["H_measured"])) for r in hs]
+    mm = sum(mid) / len(mid)
+    state("7b", "χ profiles collapse against z/H", "χ at z/H = 0.4–0.6: " + ", ".join(fmt(v) for v in mid) +
+          f" (spread {fmt(100 * (max(mid) - min(mid)) / mm, 2)} %)", (max(mid) - min(mid)) / mm < 0.1)
+    base = [at(profs[r["point"]], "chi", 0, 3) for r in hs]
+    state("7b", "χ near the base does not depend on H", "χ at 0–3 d: " + ", ".join(fmt(v) for v in base),
+          (max(base) - min(base)) < 0.05)
+
+# ---- Figs. 3-7 (c): stiffness sweep at H = 20, theta = 24 ----------------------------------
+ks = by(table("profiles_stiffness"), "k_n")  # soft to stiff
+if ks:
+    def vals(k):
+        return [num(r[k]) for r in ks]
+    def errs(k):
+        return [num(r.get(k.replace("averages.", "averages_err."), "nan")) for r in ks]
+    lab = "k0/100, k0/10, k0"
+    phi, phie = vals("averages.phi"), errs("averages.phi")
+    state("3c", "φ essentially insensitive to k_n", f"⟨φ⟩ ({lab}) = " +
+          ", ".join(f"{fmt(v, 4)}±{fmt(e, 1)}" for v, e in zip(phi, phie)),
+          (max(phi) - min(phi)) / phi[-1] < 0.02)
+    for key, name, fig in [("averages.vx", "V_x", "4c"), ("averages.T", "T", "5c"), ("averages.Zc", "Z_c", "6c")]:
+        v = vals(key)
+        state(fig, f"softer grains: larger {name}", f"⟨{name}⟩ ({lab}) = " + ", ".join(fmt(x) for x in v),
+              monotone(v, -1))
+    c = vals("averages.chi")
+    state("7c", "softer grains: smaller χ", f"⟨χ⟩ ({lab}) = " + ", ".join(fmt(x) for x in c), monotone(c, 1))
+
+# ---- Figs. 8-10: friction ------------------------------------------------------------------
+mu = by(table("mu_effect"), "mu")
+if mu:
+    ms = [num(r["mu"]) for r in mu]
+
+    def series(k):
+        return [num(r[k]) for r in mu], [num(r[k.replace("averages.", "averages_err.")]) for r in mu]
+
+    def min_rise(k):
+        v, e = series(k)
+        i = min(range(len(v)), key=lambda j: v[j])
+        after = max(v[i:])
+        j = v.index(after)
+        rise = after - v[i]
+        sig = math.hypot(e[i], e[j])
+        return v, e, i, rise, sig
+
+    for key, name, fig in [("averages.vx", "⟨V_x⟩", "8b"), ("averages.T", "⟨T⟩", "8c")]:
+        v, e, i, rise, sig = min_rise(key)
+        txt = ", ".join(f"{fmt(m, 2)}: {fmt(x)}±{fmt(s, 1)}" for m, x, s in zip(ms, v, e))
+        state(fig, f"{name} lowest near μ = 0.5 and rising beyond", f"{txt}; minimum at μ = {fmt(ms[i], 2)}, rise after it "
+              f"{fmt(rise)} = {fmt(rise / sig if sig > 0 else math.nan, 2)} σ",
+              (0.3 <= ms[i] <= 0.7 and rise > 2 * sig))
+    v, e = series("averages.phi")
+    state("8a", "φ weakly dependent on μ up to 0.5, decreasing above", "⟨φ⟩ = " +
+          ", ".join(f"{fmt(m, 2)}: {fmt(x, 4)}" for m, x in zip(ms, v)),
+          v[ms.index(1.0)] < v[ms.index(0.5)] if 1.0 in ms and 0.5 in ms else None)
+    v, e = series("averages.Zc")
+    i = max(range(len(v)), key=lambda j: v[j])
+    state("9a", "Z_c increases with μ up to 0.5, then decreases", "⟨Z_c⟩ = " +
+          ", ".join(f"{fmt(m, 2)}: {fmt(x)}" for m, x in zip(ms, v)) + f"; maximum at μ = {fmt(ms[i], 2)}",
+          0.3 <= ms[i] <= 0.7 and i < len(v) - 1)
+    v, e = series("averages.chi")
+    state("9b", "χ decreases monotonically with μ", "⟨χ⟩ = " + ", ".join(f"{fmt(m, 2)}: {fmt(x)}" for m, x in zip(ms, v)),
+          monotone(v, -1))
+    z = [num(r["averages.zeta"]) for r in mu]
+    i = max(range(len(z)), key=lambda j: z[j])
+    zm = max(z)
+    state("10", "ζ = ⟨χ⟩⟨Z_c⟩ is non-monotonic in μ (θ = 27.5°)", "ζ/ζ_max = " +
+          ", ".join(f"{fmt(m, 2)}: {fmt(x / zm, 2)}" for m, x in zip(ms, z)) + f"; maximum at μ = {fmt(ms[i], 2)}",
+          0 < i < len(z) - 1)
+    for r_ in [table("mu_angles")]:
+        angles = {}
+        for r in r_:
+            angles.setdefault(num(r["theta_deg"]), []).append((num(r["mu"]), num(r["averages.zeta"])))
+        for a, pts in sorted(angles.items()):
+            pts.sort()
+            zz = [p[1] for p in pts]
+            i = max(range(len(zz)), key=lambda j: zz[j])
+            state("10", f"ζ non-monotonic in μ at θ = {fmt(a)}°", "ζ/ζ_max = " +
+                  ", ".join(f"{fmt(m, 2)}: {fmt(x / max(zz), 2)}" for m, x in pts), 0 < i < len(zz) - 1)
+    sl = [num(r["dissipation.sliding"]) for r in mu]
+    nm = [num(r["dissipation.normal"]) for r in mu]
+    proxy = [m * num(r["averages.zeta"]) for m, r in zip(ms, mu)]
+    share = [s / (s + n) for s, n in zip(sl, nm)]
+    isl, ipr = max(range(len(sl)), key=lambda j: sl[j]), max(range(len(proxy)), key=lambda j: proxy[j])
+    state("10 (issue 10)", "μ⟨χ⟩⟨Z_c⟩ tracks the measured sliding dissipation",
+          "sliding share of dissipation = " + ", ".join(f"{fmt(m, 2)}: {fmt(100 * s, 2)} %" for m, s in zip(ms, share)) +
+          f"; maximum of the measured sliding dissipation at μ = {fmt(ms[isl], 2)}, of μζ at μ = {fmt(ms[ipr], 2)}",
+          abs(ms[isl] - ms[ipr]) <= 0.2)
+
+print("| fig. | the paper says | this reproduction measured | verdict |")
+print("|---|---|---|---|")
+print("\n".join(rows))
