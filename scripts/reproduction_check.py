@@ -56,7 +56,7 @@ rows = []
 
 
 def state(fig, text, measured, ok):
-    verdict = {True: "supported", False: "not supported", None: "undecided"}[ok]
+    verdict = ok if isinstance(ok, str) else {True: "supported", False: "not supported", None: "undecided"}[ok]
     rows.append(f"| {fig} | {text} | {measured} | {verdict} |")
 
 
@@ -196,7 +196,8 @@ if mu:
         txt = ", ".join(f"{fmt(m, 2)}: {fmt(x)}±{fmt(s, 1)}" for m, x, s in zip(ms, v, e))
         state(fig, f"{name} lowest near μ = 0.5 and rising beyond", f"{txt}; minimum at μ = {fmt(ms[i], 2)}, rise after it "
               f"{fmt(rise)} = {fmt(rise / sig if sig > 0 else math.nan, 2)} σ",
-              (0.3 <= ms[i] <= 0.7 and rise > 2 * sig))
+              ("supported" if 0.3 <= ms[i] <= 0.7 else f"partly: non-monotonic, but the minimum is at μ = {fmt(ms[i], 2)}")
+              if rise > 2 * sig and i < len(v) - 1 else False)
     v, e = series("averages.phi")
     state("8a", "φ weakly dependent on μ up to 0.5, decreasing above", "⟨φ⟩ = " +
           ", ".join(f"{fmt(m, 2)}: {fmt(x, 4)}" for m, x in zip(ms, v)),
@@ -234,6 +235,14 @@ if mu:
           "sliding share of dissipation = " + ", ".join(f"{fmt(m, 2)}: {fmt(100 * s, 2)} %" for m, s in zip(ms, share)) +
           f"; maximum of the measured sliding dissipation at μ = {fmt(ms[isl], 2)}, of μζ at μ = {fmt(ms[ipr], 2)}",
           abs(ms[isl] - ms[ipr]) <= 0.2)
+    ish = max(range(len(share)), key=lambda j: share[j])
+    state("10 (issue 10)", "the relative importance of frictional sliding falls at large μ",
+          f"the sliding share of the dissipation peaks at μ = {fmt(ms[ish], 2)} ({fmt(100 * share[ish], 2)} %) and falls to "
+          f"{fmt(100 * share[-1], 2)} % at μ = {fmt(ms[-1], 2)}", 0 < ish < len(share) - 1 and share[-1] < share[ish])
+    acc = sum(1 for r in mu if r.get("regime") == "accelerating")
+    if acc:
+        rows.append(f"| 8–10 | (caveat) | {acc} of {len(mu)} μ runs were still classified accelerating in their averaging window: the "
+                    "gravity power exceeds the measured dissipation by the growth of kinetic energy | — |")
 
 print("| fig. | the paper says | this reproduction measured | verdict |")
 print("|---|---|---|---|")
