@@ -164,9 +164,9 @@ TEST(SweepSpec, TheReproductionSweepsAreValidAndReduced) {
   // scenes/reproduction made docs/reproduction.md: each point valid, and the fidelity line says
   // it is the adjusted fast preset at n_c = 20 (what the doc states).
   const fs::path dir = fs::path(CHUTELAB_SCENES) / "reproduction";
-  const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 35}, {"profiles_theta.toml", 5},
+  const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 28}, {"profiles_theta.toml", 5},
                                                      {"profiles_height.toml", 5}, {"profiles_stiffness.toml", 3},
-                                                     {"mu_effect.toml", 9},       {"mu_angles.toml", 10}};
+                                                     {"mu_effect.toml", 9},       {"mu_angles.toml", 5}};
   Tmp t;
   for (auto& [file, n] : points) {
     const SweepSpec s = SweepSpec::from_file((dir / file).string());
