@@ -1,4 +1,4 @@
-// Subcommands run, check and demo.
+// Subcommands run and check (demo: cmd_demo.cpp).
 #include <unistd.h>
 
 #include <cstdio>
@@ -38,18 +38,6 @@ void add_run_commands(CLI::App& app) {
   check->add_option("scene", check_args->scene, "Scene file (TOML)")->required();
   check->add_option("--set,-s", check_args->sets, "Override a scene key: key=value");
   check->callback([check_args] { std::exit(check_scene(check_args->scene, check_args->sets)); });
-
-  auto demo_args = std::make_shared<RunArgs>();
-  auto* demo = app.add_subcommand("demo", "Run the default demonstration scene");
-  demo->add_option("--out,-o", demo_args->out, "Run folder (default: runs/demo)");
-  demo->add_option("--threads,-j", demo_args->threads, "OpenMP threads (default: all cores)");
-  demo->add_flag("--force", demo_args->force, "Overwrite an existing run folder");
-  demo->callback([demo_args] {
-    RunArgs a = *demo_args;
-    a.scene = scenes_dir() + "/quick.toml";
-    if (a.out.empty()) a.out = "runs/demo";
-    std::exit(run_scene(a));
-  });
 }
 
 }  // namespace chute

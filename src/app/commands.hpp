@@ -5,7 +5,8 @@
 
 namespace chute {
 
-void add_run_commands(CLI::App& app);   // run, check, demo
+void add_run_commands(CLI::App& app);   // run, check
+void add_demo_commands(CLI::App& app);  // demo, demo-probe
 void add_keys_command(CLI::App& app);   // keys
 void add_live_command(CLI::App& app);   // live
 

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   chute::add_run_commands(app);
   chute::add_keys_command(app);
   chute::add_live_command(app);
+  chute::add_demo_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,70 @@
+// Subcommands demo (the classroom μ-paradox demonstration) and demo-probe (one run with the
+// demo sampler: the measuring tool of the demo's fidelity search, docs/demo.md).
+#include <cstdio>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "app/demo_driver.hpp"
+#include "app/demo_probe.hpp"
+
+namespace chute {
+
+namespace {
+void print_probe_line(const nlohmann::json& s) {
+  const auto& a = s["averages"];
+  const auto& e = s["averages_err"];
+  const auto& d = s["averages_drift"];
+  std::printf("mu=%.3g theta=%.3g k_n=%.4g n_c=%.3g box=%gx%g H=%g t=%.0f | vx=%.4f+-%.4f (drift %+.1f%%) "
+              "T=%.5f+-%.5f (drift %+.1f%%) Zc=%.4f+-%.4f chi=%.4f+-%.4f zeta=%.4f | cpu=%.1fs wall=%.1fs "
+              "%.3g p-steps/cpu-s\n",
+              s["mu"].get<double>(), s["theta_deg"].get<double>(), s["k_n"].get<double>(), s["n_c"].get<double>(),
+              s["box"]["lx"].get<double>(), s["box"]["ly"].get<double>(), s["H_nominal"].get<double>(),
+              s["time"].get<double>(), a["vx"].get<double>(), e["vx"].get<double>(), 100 * d["vx"].get<double>(),
+              a["T"].get<double>(), e["T"].get<double>(), 100 * d["T"].get<double>(), a["Zc"].get<double>(),
+              e["Zc"].get<double>(), a["chi"].get<double>(), e["chi"].get<double>(), a["zeta"].get<double>(),
+              s["cpu_s"].get<double>(), s["wall_s"].get<double>(), s["particle_steps_per_cpu_s"].get<double>());
+  std::fflush(stdout);
+}
+}  // namespace
+
+void add_demo_commands(CLI::App& app) {
+  auto d = std::make_shared<DemoArgs>();
+  auto* demo = app.add_subcommand(
+      "demo", "The classroom demo: the mu paradox, several friction coefficients side by side (docs/demo.md)");
+  demo->add_option("file", d->file, "Demo file (default: scenes/demo/mu_paradox.toml)")->check(CLI::ExistingFile);
+  demo->add_option("--out,-o", d->out, "Demo folder (default: runs/demo)");
+  demo->add_option("--set,-s", d->sets, "Override a scene key for every run: key=value (repeatable)");
+  demo->add_option("--parallel,-p", d->parallel, "Runs at a time (default: demo.parallel)")->check(CLI::Range(1, 64));
+  demo->add_option("--progress-interval", d->progress_interval, "Wall seconds between progress lines")
+      ->check(CLI::PositiveNumber);
+  demo->add_flag("--no-render", [d](std::int64_t) { d->render = false; }, "Numbers, table and summary only");
+  demo->add_flag("--force", d->force, "Reuse an existing demo folder");
+  demo->add_flag("--quiet,-q", d->quiet, "Print nothing (the summary is in DIR/summary.txt)");
+  demo->callback([d] { std::exit(run_demo(*d)); });
+
+  struct ProbeArgs {
+    RunArgs run;
+    ProbeOptions opt;
+  };
+  auto p = std::make_shared<ProbeArgs>();
+  p->run.threads = 1;
+  auto* probe = app.add_subcommand(
+      "demo-probe", "Run a scene with the demo sampler: time-averaged <V_x>, <T>, <Z_c>, <chi> with block errors");
+  probe->add_option("scene", p->run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  probe->add_option("--out,-o", p->run.out, "Run folder (default: runs/probe-<scene name>)");
+  probe->add_option("--set,-s", p->run.sets, "Override a scene key: key=value (repeatable)");
+  probe->add_option("--threads,-j", p->run.threads, "OpenMP threads (default 1)")->check(CLI::Range(1, 1024));
+  probe->add_option("--sample-interval", p->opt.sample_interval, "Time between samples, sqrt(d/g)")
+      ->check(CLI::PositiveNumber);
+  probe->add_option("--blocks", p->opt.blocks, "Blocks of the standard errors")->check(CLI::Range(2, 1000));
+  probe->add_flag("--force", p->run.force, "Overwrite an existing run folder");
+  probe->add_flag("--quiet,-q", p->run.quiet, "No progress output");
+  probe->callback([p] {
+    nlohmann::json s;
+    const int rc = probe_scene(p->run, p->opt, &s);
+    if (rc == 0) print_probe_line(s);
+    std::exit(rc);
+  });
+}
+
+}  // namespace chute

@@ -1,0 +1,172 @@
+// The classroom demo: its file format and validation, the paradox judgement, and the driver end
+// to end on a tiny chute (two μ values side by side) whose summary must quote the runs' numbers.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/demo_driver.hpp"
+#include "app/demo_file.hpp"
+#include "app/demo_sampler.hpp"
+
+namespace fs = std::filesystem;
+using namespace chute;
+
+namespace {
+
+const char* kScenePart =
+    "seed = 2\n[box]\nlx = 6.0\nly = 6.0\nh = 3.0\n[contact]\nk_n = 5.6e3\n[time]\nn_c = 20\n"
+    "[base]\npack_height = 5.0\ncache_dir = \"cache\"\n[flow]\ntheta_deg = 26.0\n"
+    "[protocol]\nerase_duration = 1.0\nrelax_duration = 1.0\nmeasure_duration = 6.0\n[output]\nfinal_state = false\n";
+
+std::string error_key(const std::string& demo_table) {
+  try {
+    parse_demo(kScenePart + demo_table, "/tmp", "test.toml");
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    return e.key + " | " + e.what();
+  }
+  return "(accepted)";
+}
+
+DemoPoint pt(double mu, double vx, double err) {
+  DemoPoint p;
+  p.mu = mu;
+  p.vx = {vx, err};
+  return p;
+}
+
+}  // namespace
+
+TEST(DemoFile, ParsesListsOverridesAndTheScenePart) {
+  const DemoSpec d = parse_demo(
+      std::string(kScenePart) + "[demo]\ntitle = \"t\"\nmu = [0.3, 0.5, 1]\nparallel = 3\nframes = 15\n"
+      "[[demo.override]]\nmu = 0.3\nset = [\"protocol.relax_duration=9\"]\n",
+      "/data/demos", "d.toml");
+  ASSERT_EQ(d.mu.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.mu[2], 1.0);
+  EXPECT_EQ(d.parallel, 3);
+  EXPECT_EQ(d.frames, 15);
+  EXPECT_EQ(d.threads_per_run, 1);
+  const auto s03 = d.sets_for(0.3), s05 = d.sets_for(0.5);
+  ASSERT_EQ(s03.size(), 2u);
+  EXPECT_EQ(s03[0], "contact.mu=0.29999999999999999");
+  EXPECT_EQ(s03[1], "protocol.relax_duration=9");
+  EXPECT_EQ(s05.size(), 1u);
+  // The [demo] table is gone from the scene part; relative paths now point next to the demo file.
+  EXPECT_EQ(d.scene_toml.find("[demo"), std::string::npos);
+  EXPECT_NE(d.scene_toml.find("/data/demos/cache"), std::string::npos) << d.scene_toml;
+}
+
+TEST(DemoFile, RefusesBadInputNamingTheKey) {
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1.0]\nparalel = 2\n").find("demo.paralel | "), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1.0]\nparalel = 2\n").find("did you mean 'demo.parallel'"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 120]\n").find("demo.mu[1] | "), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 120]\n").find("[0, 100]"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 0.3]\n").find("appears twice"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3]\n").find("2 to 8"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = \"0.3\"\n").find("not an array"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nparallel = 2\n").find("demo.mu | demo.mu: missing"), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1]\nparallel = 0\n").find("demo.parallel | "), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1]\ncolor = \"red\"\n").find("\"sliding\""), std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1]\n[[demo.override]]\nmu = 0.7\n").find("demo.override[0].mu | "),
+            std::string::npos);
+  EXPECT_NE(error_key("[demo]\nmu = [0.3, 1]\n[[demo.override]]\nmu = 1\nsets = []\n").find("did you mean 'demo.override[].set'"),
+            std::string::npos);
+  EXPECT_NE(error_key("").find("demo | demo: missing"), std::string::npos);
+  // contact.mu would contradict the per-panel values.
+  try {
+    parse_demo("[demo]\nmu = [0.3, 1]\n[contact]\nmu = 0.5\n", "/tmp", "x.toml");
+    ADD_FAILURE() << "accepted contact.mu";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key, "contact.mu");
+  }
+}
+
+TEST(DemoJudge, NonMonotonicOnlyBeyondTheErrorBars) {
+  // Falls to 0.5, rises to 1: both gaps (0.3 and 0.5) exceed the sum of the bars (0.1).
+  Trend t = trend({pt(0.3, 3.0, 0.05), pt(0.5, 2.7, 0.05), pt(1.0, 3.2, 0.05)}, &DemoPoint::vx);
+  EXPECT_EQ(t.i_min, 1u);
+  EXPECT_TRUE(t.falls);
+  EXPECT_TRUE(t.rises);
+  EXPECT_TRUE(t.non_monotonic());
+  EXPECT_NEAR(t.z_rise, 0.5 / std::hypot(0.05, 0.05), 1e-9);
+  // Same values, bars too wide for the fall (0.3 < 0.2 + 0.2): only the rise counts.
+  t = trend({pt(0.3, 3.0, 0.2), pt(0.5, 2.7, 0.2), pt(1.0, 3.2, 0.05)}, &DemoPoint::vx);
+  EXPECT_FALSE(t.falls);
+  EXPECT_TRUE(t.rises);
+  EXPECT_FALSE(t.non_monotonic());
+  // Unknown errors never count as beyond the bars.
+  t = trend({pt(0.3, 3.0, NAN), pt(0.5, 2.0, NAN), pt(1.0, 4.0, NAN)}, &DemoPoint::vx);
+  EXPECT_FALSE(t.falls || t.rises);
+  // Monotonic decrease: the minimum is the last point, nothing rises.
+  t = trend({pt(0.3, 3.0, 0.01), pt(0.5, 2.7, 0.01), pt(1.0, 2.0, 0.01)}, &DemoPoint::vx);
+  EXPECT_EQ(t.i_min, 2u);
+  EXPECT_FALSE(t.rises);
+}
+
+TEST(DemoSampler, BlockErrorsOfKnownSeries) {
+  // Blocks of an alternating series have equal means: zero error; a ramp has a known drift.
+  std::vector<double> alt;
+  for (int i = 0; i < 80; ++i) alt.push_back(i % 2 ? 3.0 : 1.0);
+  BlockStat b = block_stat(alt, 8);
+  EXPECT_DOUBLE_EQ(b.mean, 2.0);
+  EXPECT_NEAR(b.err, 0.0, 1e-12);
+  EXPECT_EQ(b.blocks, 8);
+  std::vector<double> ramp;
+  for (int i = 0; i < 8; ++i) ramp.push_back(i);  // blocks of one: means 0..7
+  b = block_stat(ramp, 8);
+  EXPECT_DOUBLE_EQ(b.mean, 3.5);
+  EXPECT_NEAR(b.err, std::sqrt(6.0 / 8.0), 1e-12);  // sample variance of 0..7 is 6
+  EXPECT_NEAR(b.drift, (5.5 - 1.5) / 3.5, 1e-12);
+  EXPECT_TRUE(std::isnan(block_stat({1.0, 2.0}, 8).err));
+}
+
+TEST(DemoDriver, TinyDemoEndToEnd) {
+  const fs::path d = fs::temp_directory_path() / ("chutelab-demo-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "tiny.toml") << kScenePart << "[demo]\ntitle = \"tiny demo\"\nmu = [0.2, 1.0]\nframes = 3\n"
+                                 << "[[demo.override]]\nmu = 1.0\nset = [\"flow.theta_deg=27\"]\n";
+  DemoArgs a;
+  a.file = (d / "tiny.toml").string();
+  a.out = (d / "out").string();
+  a.quiet = true;
+  DemoResult r;
+  ASSERT_EQ(run_demo(a, &r), 0);
+  for (const char* f : {"demo.json", "table.md", "summary.txt", "flow.toml", "mu_0.2/summary.json",
+                        "mu_1/summary.json", "mu_1/scene.toml"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  std::stringstream txt;
+  txt << std::ifstream(d / "out" / "summary.txt").rdbuf();
+  EXPECT_EQ(txt.str(), r.summary);
+  ASSERT_EQ(r.points.size(), 2u);
+  for (const char* mu : {"mu_0.2", "mu_1"}) {
+    const auto s = nlohmann::json::parse(std::ifstream(d / "out" / mu / "summary.json"));
+    // Each run got its own μ (and the override), and the summary quotes its numbers.
+    const double m = s["mu"].get<double>();
+    EXPECT_DOUBLE_EQ(m, std::string(mu) == "mu_1" ? 1.0 : 0.2);
+    EXPECT_DOUBLE_EQ(s["theta_deg"].get<double>(), std::string(mu) == "mu_1" ? 27.0 : 26.0);
+    const Measured vx{s["averages"]["vx"].get<double>(), s["averages_err"]["vx"].get<double>()};
+    const Measured T{s["averages"]["T"].get<double>(), s["averages_err"]["T"].get<double>()};
+    EXPECT_GT(vx.v, 0.0);
+    EXPECT_GT(vx.err, 0.0);
+    EXPECT_NE(txt.str().find(fmt_measured(vx)), std::string::npos) << fmt_measured(vx) << "\n" << txt.str();
+    EXPECT_NE(txt.str().find(fmt_measured(T)), std::string::npos) << fmt_measured(T);
+    EXPECT_NE(txt.str().find(fmt_value(s["averages"]["chi"].get<double>(), 2)), std::string::npos);
+  }
+  // More friction, fewer sliding contacts: true even in this tiny chute.
+  EXPECT_GT(r.points[0].chi.v, r.points[1].chi.v);
+  EXPECT_NE(txt.str().find("fewer sliding contacts"), std::string::npos) << txt.str();
+  EXPECT_NE(txt.str().find("sliding contacts dissipate"), std::string::npos);
+  const auto dj = nlohmann::json::parse(std::ifstream(d / "out" / "demo.json"));
+  EXPECT_EQ(dj["runs"].size(), 2u);
+  EXPECT_TRUE(dj["verdict"].contains("vx_non_monotonic"));
+  // The folder is not overwritten without --force.
+  EXPECT_EQ(run_demo(a, nullptr), 2);
+  fs::remove_all(d);
+}
