@@ -57,6 +57,7 @@ void add_demo_commands(CLI::App& app) {
   probe->add_option("--sample-interval", p->opt.sample_interval, "Time between samples, sqrt(d/g)")
       ->check(CLI::PositiveNumber);
   probe->add_option("--blocks", p->opt.blocks, "Blocks of the standard errors")->check(CLI::Range(2, 1000));
+  probe->add_flag("--live-series", p->opt.live_series, "Append each sample to DIR/series.live.csv as it is taken");
   probe->add_flag("--force", p->run.force, "Overwrite an existing run folder");
   probe->add_flag("--quiet,-q", p->run.quiet, "No progress output");
   probe->callback([p] {

@@ -8,7 +8,9 @@ namespace chute {
 void add_run_commands(CLI::App& app);   // run, check
 void add_demo_commands(CLI::App& app);  // demo, demo-probe
 void add_keys_command(CLI::App& app);   // keys
+void add_compare_command(CLI::App& app);  // compare
 void add_live_command(CLI::App& app);   // live
+void add_sweep_command(CLI::App& app);  // sweep
 
 // Folder of the ready scenes (next to the executable's source tree or installed).
 std::string scenes_dir();

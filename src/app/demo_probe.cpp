@@ -57,6 +57,7 @@ int probe_scene(const RunArgs& a, const ProbeOptions& o, nlohmann::json* summary
     so.interval = std::max<std::int64_t>(1, std::llround(o.sample_interval / cfg.model.dt));
     so.bin_width = o.bin_width;
     so.blocks = o.blocks;
+    if (o.live_series) so.live_csv = dir + "/series.live.csv";
     DemoSampler sampler(so);
     for (auto& ob : observers) runner.add(ob.get());
     runner.add(&sampler);

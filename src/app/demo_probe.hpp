@@ -17,6 +17,7 @@ struct ProbeOptions {
   double sample_interval = 0.5;  // sqrt(d/g) between samples
   double bin_width = 0.5;        // d, depth bins of the local temperature
   int blocks = 8;                // blocks of the standard errors
+  bool live_series = false;      // append each sample to DIR/series.live.csv while running
 };
 
 // Same exit codes as run_scene(). The summary is returned through summary_out when given.

@@ -1,6 +1,7 @@
 #include "app/demo_sampler.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "app/live_session.hpp"
@@ -87,6 +88,14 @@ DemoSample sample_flow(const Snapshot& s, double bin_width) {
 void DemoSampler::observe(const Snapshot& s) {
   if (!s.contacts) return;  // Z_c and chi need a record step
   series_.push_back(sample_flow(s, opt_.bin_width));
+  if (!opt_.live_csv.empty()) {
+    // A long run can be watched while it relaxes (the final series.csv replaces this file).
+    std::ofstream f(opt_.live_csv, std::ios::app);
+    if (series_.size() == 1) f << "t,measuring,vx,T,T_layer,Zc,chi,zeta,ke\n";
+    const DemoSample& d = series_.back();
+    f << d.t << ',' << int(d.measuring) << ',' << d.vx << ',' << d.T << ',' << d.T_layer << ',' << d.Zc << ','
+      << d.chi << ',' << d.zeta << ',' << d.ke << '\n';
+  }
   if (s.measuring) {
     if (!have_first_) e_first_ = s.energy;
     have_first_ = true;

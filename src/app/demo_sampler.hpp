@@ -39,6 +39,7 @@ struct DemoSamplerOptions {
   std::int64_t interval = 1;  // steps between samples
   double bin_width = 0.5;     // d: depth bins for the local temperature
   int blocks = 8;             // blocks of the standard error
+  std::string live_csv;       // "" = none; else each sample is appended here as it is taken
 };
 
 class DemoSampler : public Observer {
