@@ -107,8 +107,10 @@ TEST_F(FrictionRange, CoulombHoldsAndChiFallsAsMuGrows) {
 }
 
 TEST(Extremes, EnergyBalanceConvergesWithTheTimeStep) {
-  // The dissipation tallies use half-step velocities: the balance residual is first order in
-  // dt. Halving dt must roughly halve it, and at n_c = 100 it is below 3 %.
+  // The sliding tally counts the spring work as velocity Verlet does (trapezoidal forces over
+  // the step, see model/tangential.hpp), so the balance no longer carries the first-order
+  // bias it had (-5 % at n_c = 50 when the trial spring energy removed was counted): what is
+  // left at either step is the integrator's own error, well below 0.5 %.
   nlohmann::json a, b;
   const std::vector<std::string> common = {"flow.theta_deg=28", "protocol.erase_duration=0", "protocol.relax_duration=3",
                                            "protocol.measure_duration=0", "health.interval=0.25"};
@@ -119,9 +121,8 @@ TEST(Extremes, EnergyBalanceConvergesWithTheTimeStep) {
   ASSERT_EQ(run_small("balance100", sb, &b), 0);
   const double ra = std::fabs(a["health"]["energy_residual"].get<double>());
   const double rb = std::fabs(b["health"]["energy_residual"].get<double>());
-  EXPECT_LT(rb, 0.03);
-  EXPECT_LT(rb, 0.75 * ra);
-  EXPECT_GT(rb, 0.25 * ra);
+  EXPECT_LT(ra, 0.005);
+  EXPECT_LT(rb, 0.005);
 }
 
 TEST(Extremes, VeryStiffGrainsBalanceEnergy) {
