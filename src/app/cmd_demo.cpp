@@ -1,5 +1,6 @@
 // Subcommands demo (the classroom μ-paradox demonstration) and demo-probe (one run with the
 // demo sampler: the measuring tool of the demo's fidelity search, docs/demo.md).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -10,19 +11,29 @@
 namespace chute {
 
 namespace {
+double num(const nlohmann::json& j, const char* k) {
+  return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : NAN;
+}
+
+// One line per run: the profile module's depth averages (what the demo reports) and the demo
+// sampler's (a second estimate, with the drift between the halves of the window).
 void print_probe_line(const nlohmann::json& s) {
-  const auto& a = s["averages"];
-  const auto& e = s["averages_err"];
-  const auto& d = s["averages_drift"];
-  std::printf("mu=%.3g theta=%.3g k_n=%.4g n_c=%.3g box=%gx%g H=%g t=%.0f | vx=%.4f+-%.4f (drift %+.1f%%) "
-              "T=%.5f+-%.5f (drift %+.1f%%) Zc=%.4f+-%.4f chi=%.4f+-%.4f zeta=%.4f | cpu=%.1fs wall=%.1fs "
-              "%.3g p-steps/cpu-s\n",
-              s["mu"].get<double>(), s["theta_deg"].get<double>(), s["k_n"].get<double>(), s["n_c"].get<double>(),
-              s["box"]["lx"].get<double>(), s["box"]["ly"].get<double>(), s["H_nominal"].get<double>(),
-              s["time"].get<double>(), a["vx"].get<double>(), e["vx"].get<double>(), 100 * d["vx"].get<double>(),
-              a["T"].get<double>(), e["T"].get<double>(), 100 * d["T"].get<double>(), a["Zc"].get<double>(),
-              e["Zc"].get<double>(), a["chi"].get<double>(), e["chi"].get<double>(), a["zeta"].get<double>(),
-              s["cpu_s"].get<double>(), s["wall_s"].get<double>(), s["particle_steps_per_cpu_s"].get<double>());
+  const nlohmann::json none;
+  const auto& a = s.value("averages", none);
+  const auto& e = s.value("averages_err", none);
+  const auto& ds = s.value("demo_sampler", none);
+  const auto& da = ds.value("averages", none);
+  const auto& de = ds.value("averages_err", none);
+  const auto& dd = ds.value("averages_drift", none);
+  std::printf("mu=%.3g theta=%.3g k_n=%.4g n_c=%.3g box=%gx%g H=%g t=%.0f regime=%s | profiles: vx=%.4f+-%.4f "
+              "T=%.5f+-%.5f Zc=%.4f+-%.4f chi=%.4f+-%.4f zeta=%.4f phi=%.4f | sampler: vx=%.4f+-%.4f (drift %+.1f%%) "
+              "T=%.5f+-%.5f (drift %+.1f%%) Zc=%.4f chi=%.4f | cpu=%.1fs wall=%.1fs %.3g p-steps/cpu-s\n",
+              num(s, "mu"), num(s, "theta_deg"), num(s, "k_n"), num(s, "n_c"), num(s["box"], "lx"),
+              num(s["box"], "ly"), num(s, "H_nominal"), num(s, "time"), s.value("regime", std::string("?")).c_str(),
+              num(a, "vx"), num(e, "vx"), num(a, "T"), num(e, "T"), num(a, "Zc"), num(e, "Zc"), num(a, "chi"),
+              num(e, "chi"), num(a, "zeta"), num(a, "phi"), num(da, "vx"), num(de, "vx"), 100 * num(dd, "vx"),
+              num(da, "T"), num(de, "T"), 100 * num(dd, "T"), num(da, "Zc"), num(da, "chi"), num(s, "cpu_s"),
+              num(s, "wall_s"), num(s, "particle_steps_per_cpu_s"));
   std::fflush(stdout);
 }
 }  // namespace

@@ -26,8 +26,7 @@ namespace fs = std::filesystem;
 std::string default_demo_file() { return scenes_dir() + "/demo/mu_paradox.toml"; }
 
 DemoRunFn default_demo_run() {
-  // The demo sampler gives the averages until the profile module writes them into summary.json.
-  return [](const RunArgs& a, nlohmann::json* s) { return probe_scene(a, ProbeOptions{}, s); };
+  return [](const RunArgs& a, nlohmann::json* s) { return run_scene(a, s); };
 }
 
 namespace {
@@ -55,7 +54,10 @@ std::string percent(double x) {
 
 }  // namespace
 
-DemoPoint point_from_summary(double mu, const nlohmann::json& s) {
+DemoPoint point_from_summary(double mu, const nlohmann::json& run) {
+  // The profile module's depth averages; a demo-probe folder without them offers the sampler's.
+  const bool own = !run.contains("averages") && run.contains("demo_sampler");
+  const nlohmann::json& s = own ? run["demo_sampler"] : run;
   DemoPoint p;
   p.mu = mu;
   p.vx = measured(s, "vx");
@@ -68,19 +70,24 @@ DemoPoint point_from_summary(double mu, const nlohmann::json& s) {
   if (s.contains("averages_drift")) {
     p.drift_vx = get(s["averages_drift"], "vx", 0.0);
     p.drift_T = get(s["averages_drift"], "T", 0.0);
+  } else if (run.contains("regime_detail")) {
+    p.drift_vx = get(run["regime_detail"], "drift_vx", 0.0);  // between the window's halves
   }
-  p.averages_source = s.value("averages_source", std::string("profile module (summary.json averages)"));
+  p.averages_source = own ? "demo sampler" : "profile module";
   if (s.contains("averaging_window"))
     p.t_window = get(s["averaging_window"], "t_end", 0.0) - get(s["averaging_window"], "t_start", 0.0);
-  // Dissipation by mechanism: the profile module's, else the engine's tallies over the window.
+  // Dissipation by mechanism: the profile module's exact rates over the averaging window (from
+  // the engine's energy tallies), else its binned ones, else the demo sampler's tallies.
   if (s.contains("dissipation") && s["dissipation"].is_object()) {
-    const auto& d = s["dissipation"];
+    const auto& d0 = s["dissipation"];
+    const bool exact = d0.contains("exact") && std::isfinite(get(d0["exact"], "sliding"));
+    const auto& d = exact ? d0["exact"] : d0;
     const double sl = get(d, "sliding"), no = get(d, "normal"), ta = get(d, "tangential", 0.0);
     if (std::isfinite(sl) && std::isfinite(no) && sl + no + ta > 0) {
       p.has_dissipation = true;
       p.sliding_share = sl / (sl + no + ta);
       p.normal_share = no / (sl + no + ta);
-      p.dissipation_source = "profile module";
+      p.dissipation_source = exact ? "profile module, exact (energy tallies over the window)" : "profile module, binned";
     }
   }
   if (!p.has_dissipation && s.contains("dissipation_window")) {
@@ -92,11 +99,9 @@ DemoPoint point_from_summary(double mu, const nlohmann::json& s) {
       p.dissipation_source = "engine energy tallies over the averaging window";
     }
   }
-  if (s.contains("regime") && s["regime"].is_string()) p.regime = s["regime"].get<std::string>();
-  else if (s.contains("regime") && s["regime"].is_object() && s["regime"].contains("verdict"))
-    p.regime = s["regime"]["verdict"].is_string() ? s["regime"]["verdict"].get<std::string>() : "";
-  p.wall_s = get(s, "wall_s", 0.0);
-  p.cpu_s = get(s, "cpu_s", 0.0);
+  if (run.contains("regime") && run["regime"].is_string()) p.regime = run["regime"].get<std::string>();
+  p.wall_s = get(run, "wall_s", 0.0);
+  p.cpu_s = get(run, "cpu_s", 0.0);
   return p;
 }
 
@@ -143,15 +148,15 @@ std::string fmt_measured(const Measured& m) {
 
 std::string demo_table_markdown(const std::vector<DemoPoint>& pts) {
   std::ostringstream o;
-  o << "| μ | ⟨V_x⟩ (√(gd)) | ⟨T⟩ (gd) | ⟨Z_c⟩ | ⟨χ⟩ | ζ = ⟨χ⟩⟨Z_c⟩ | sliding share of dissipation | drift of ⟨V_x⟩ | wall s |\n"
-    << "|---|---|---|---|---|---|---|---|---|\n";
+  o << "| μ | ⟨V_x⟩ (√(gd)) | ⟨T⟩ (gd) | ⟨Z_c⟩ | ⟨χ⟩ | ζ = ⟨χ⟩⟨Z_c⟩ | sliding share of dissipation | drift of ⟨V_x⟩ | regime | wall s |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : pts) {
     char drift[32];
     std::snprintf(drift, sizeof drift, "%+.1f %%", 100 * p.drift_vx);
     o << "| " << mu_text(p.mu) << " | " << fmt_measured(p.vx) << " | " << fmt_measured(p.T) << " | "
       << fmt_measured(p.Zc) << " | " << fmt_measured(p.chi) << " | " << fmt_measured(p.zeta) << " | "
       << (p.has_dissipation ? percent(p.sliding_share) : "n/a") << " | " << drift << " | "
-      << fmt_value(p.wall_s, 3) << " |\n";
+      << (p.regime.empty() ? "?" : p.regime) << " | " << fmt_value(p.wall_s, 3) << " |\n";
   }
   return o.str();
 }
@@ -233,9 +238,9 @@ std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, 
         : tv.rises || tt.rises ? "The paradox shows in part: the flow speeds up again at high μ (see the error bars).\n"
                                : "The paradox did not show beyond the error bars in this run.\n");
   for (const auto& p : ok)
-    if (std::fabs(p.drift_vx) > 0.05)
-      o << "  (note: at μ = " << mu_text(p.mu) << " ⟨V_x⟩ still changed by " << percent(p.drift_vx)
-        << " between the halves of the averaging window: the flow was not fully steady)\n";
+    if ((!p.regime.empty() && p.regime != "steady") || std::fabs(p.drift_vx) > 0.05)
+      o << "  (note: at μ = " << mu_text(p.mu) << " the flow was " << (p.regime.empty() ? "not steady" : p.regime)
+        << ": ⟨V_x⟩ changed by " << percent(p.drift_vx) << " between the halves of the averaging window)\n";
   for (const auto& p : pts)
     if (p.rc != 0) o << "  (the run at μ = " << mu_text(p.mu) << " failed with exit code " << p.rc << "; see " << p.dir << ")\n";
   return o.str();
@@ -308,8 +313,11 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
       ra.force = a.force;
       ra.quiet = true;
       nlohmann::json s;
+      const double cpu0 = thread_cpu_seconds();  // one OpenMP thread runs on this thread
       const int rc = run(ra, &s);
+      const double cpu = thread_cpu_seconds() - cpu0;
       DemoPoint p = point_from_summary(spec.mu[i], s);
+      if (p.cpu_s == 0 && spec.threads_per_run == 1) p.cpu_s = cpu;
       p.rc = rc;
       p.dir = ra.out;
       std::lock_guard<std::mutex> l(mx);

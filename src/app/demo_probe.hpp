@@ -1,9 +1,9 @@
 #pragma once
-// One run of a scene with the demo sampler attached: the measuring tool of the demo's
-// fidelity search (`chutelab demo-probe`) and the demo's runner until the profile module
-// writes `averages` into summary.json. Writes DIR/scene.toml, DIR/summary.json (the run
-// command's main entries plus the sampler's averages, errors and drifts, wall and CPU time)
-// and DIR/series.csv (the time series over the whole run).
+// One run of a scene with the demo sampler attached beside the scene's own observers: the
+// measuring tool of the demo's fidelity search (`chutelab demo-probe`). Writes DIR/scene.toml,
+// DIR/summary.json (the run command's main entries, the profile module's averages, and the
+// sampler's under "demo_sampler", with the run's CPU time, which a shared machine does not
+// inflate the way it inflates wall time) and DIR/series.csv (the sampler's time series).
 #include <string>
 
 #include <nlohmann/json.hpp>

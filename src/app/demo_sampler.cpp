@@ -140,11 +140,12 @@ void DemoSampler::finish(const Snapshot& s, nlohmann::json& sum) {
     drift[name] = b.drift;
     samples = b.samples;
   }
-  sum["averages"] = avg;
-  sum["averages_err"] = err;
-  sum["averages_drift"] = drift;
-  sum["averages_source"] = "demo sampler (src/app/demo_sampler.cpp): whole flowing layer, mass-weighted";
-  sum["averaging_window"] = {{"t_start", std::isnan(t0) ? nlohmann::json(nullptr) : nlohmann::json(t0)},
+  nlohmann::json& out = sum["demo_sampler"];
+  out["averages"] = avg;
+  out["averages_err"] = err;
+  out["averages_drift"] = drift;
+  out["definition"] = "whole flowing layer, mass-weighted; T about each depth bin's mean (src/app/demo_sampler.cpp)";
+  out["averaging_window"] = {{"t_start", std::isnan(t0) ? nlohmann::json(nullptr) : nlohmann::json(t0)},
                              {"t_end", std::isnan(t1) ? nlohmann::json(nullptr) : nlohmann::json(t1)},
                              {"samples", samples},
                              {"blocks", opt_.blocks}};
@@ -153,7 +154,7 @@ void DemoSampler::finish(const Snapshot& s, nlohmann::json& sum) {
     const double no = e_last_.diss_normal - e_first_.diss_normal;
     const double ta = e_last_.diss_tangential - e_first_.diss_tangential;
     const double tot = sl + no + ta;
-    sum["dissipation_window"] = {{"sliding", sl},
+    out["dissipation_window"] = {{"sliding", sl},
                                  {"normal", no},
                                  {"tangential", ta},
                                  {"gravity_work", e_last_.gravity_work - e_first_.gravity_work},

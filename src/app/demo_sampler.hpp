@@ -1,6 +1,6 @@
 #pragma once
-// The demo's own instrument until the profile module's summary.json `averages` is available:
-// depth averages of the flowing layer sampled on record steps (⟨V_x⟩, local ⟨T⟩, ⟨Z_c⟩, ⟨χ⟩,
+// The demo's fidelity-search instrument, kept beside the profile module's summary.json
+// `averages` (which the demo itself reports) as a second, simpler estimate: depth averages of the flowing layer sampled on record steps (⟨V_x⟩, local ⟨T⟩, ⟨Z_c⟩, ⟨χ⟩,
 // ζ = ⟨χ⟩⟨Z_c⟩), a time series over the whole run (to see relaxation), and time averages over
 // the measuring stages with block standard errors. It only reads snapshots.
 #include <string>
@@ -49,8 +49,8 @@ class DemoSampler : public Observer {
   std::int64_t interval() const override { return opt_.interval; }
   bool needs_contacts() const override { return true; }
   void observe(const Snapshot& s) override;
-  // Adds "averages", "averages_err", "averages_drift", "averaging_window" and
-  // "dissipation_window" (shares of the energy dissipated by mechanism) to the summary.
+  // Adds summary["demo_sampler"]: averages, averages_err, averages_drift, averaging_window and
+  // dissipation_window (shares of the energy dissipated by mechanism, from the engine's tallies).
   void finish(const Snapshot& s, nlohmann::json& summary) override;
 
   const std::vector<DemoSample>& series() const { return series_; }
