@@ -252,7 +252,8 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
   const std::string dir = a.out.empty() ? "runs/demo" : a.out;
   DemoSpec spec;
   std::vector<std::vector<std::string>> sets;
-  double measure_duration = 0;
+  std::vector<double> durations;  // simulated time of each μ's protocol
+  double shortest_run = INFINITY;  // simulated time of the shortest protocol
   try {
     spec = read_demo_file(file);
     prepare_run_folder(dir, a.force);
@@ -263,11 +264,13 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
       s.insert(s.end(), a.sets.begin(), a.sets.end());
       Scene sc = Scene::from_file(dir + "/flow.toml", s);
       const ChuteConfig cfg = chute_config(sc);
-      for (const auto& st : cfg.stages)
-        if (st.measure) measure_duration = std::max(measure_duration, st.duration);
+      double total = 0;
+      for (const auto& st : cfg.stages) total += st.duration;
+      shortest_run = std::min(shortest_run, total);
+      durations.push_back(total);
       sets.push_back(s);
     }
-    const auto extra = demo_render_sets(spec, measure_duration);
+    const auto extra = a.render ? demo_render_sets(spec, shortest_run) : std::vector<std::string>{};
     for (auto& s : sets) s.insert(s.end(), extra.begin(), extra.end());
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -301,9 +304,14 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
   std::vector<int> state(spec.mu.size(), 0);  // 0 waiting, 1 running, 2 done
   std::mutex mx;
   std::condition_variable cv;
+  // Longest runs first: with runs of unequal length the cores then finish together.
+  std::vector<std::size_t> order(spec.mu.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return durations[x] > durations[y]; });
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < spec.mu.size();) {
+    for (std::size_t n; (n = next.fetch_add(1)) < order.size();) {
+      const std::size_t i = order[n];
       { std::lock_guard<std::mutex> l(mx); state[i] = 1; }
       RunArgs ra;
       ra.scene = dir + "/flow.toml";

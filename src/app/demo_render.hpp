@@ -10,8 +10,8 @@
 namespace chute {
 
 // What each run must write so the pictures can be made afterwards (scene "key=value" items),
-// given the simulated time of the measuring stage the movie spans.
-std::vector<std::string> demo_render_sets(const DemoSpec& spec, double measure_duration);
+// given the simulated time of the shortest run (the movie spans it in demo.frames frames).
+std::vector<std::string> demo_render_sets(const DemoSpec& spec, double run_duration);
 
 struct DemoRenderResult {
   std::vector<std::string> files;  // written
