@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,7 +12,9 @@
 
 #include "app/demo_driver.hpp"
 #include "app/demo_file.hpp"
+#include "app/configure.hpp"
 #include "app/demo_sampler.hpp"
+#include "io/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace chute;
@@ -169,4 +172,23 @@ TEST(DemoDriver, TinyDemoEndToEnd) {
   // The folder is not overwritten without --force.
   EXPECT_EQ(run_demo(a, nullptr), 2);
   fs::remove_all(d);
+}
+
+TEST(DemoFile, ShippedDemoIsValidAndShowsTheRange) {
+  const DemoSpec d = read_demo_file(std::string(CHUTELAB_SCENES) + "/demo/mu_paradox.toml");
+  ASSERT_GE(d.mu.size(), 3u);
+  const auto [lo, hi] = std::minmax_element(d.mu.begin(), d.mu.end());
+  EXPECT_LE(*lo, 0.3);
+  EXPECT_GE(*hi, 0.9);
+  EXPECT_TRUE(std::any_of(d.mu.begin(), d.mu.end(), [](double m) { return std::fabs(m - 0.5) <= 0.1; }));
+  EXPECT_GE(d.frames, 10);
+  EXPECT_EQ(d.color, "sliding");
+  // Every panel's scene is valid (as the demo checks before it runs anything).
+  for (double mu : d.mu) {
+    const Scene s = Scene::from_string(d.scene_toml, d.sets_for(mu), "panel");
+    EXPECT_DOUBLE_EQ(s.num("contact.mu"), mu);
+    EXPECT_NO_THROW(chute_config(s));
+  }
+  const Scene live = Scene::from_file(std::string(CHUTELAB_SCENES) + "/demo/live.toml");
+  EXPECT_NO_THROW(chute_config(live));
 }

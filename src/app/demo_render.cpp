@@ -74,7 +74,19 @@ Panel versus_mu(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q, const
     c.lo.push_back(m.v - e);
     c.hi.push_back(m.v + e);
   }
+  const std::vector<double> lo = c.lo, hi = c.hi;
+  c.lo.clear();  // drawn as bars below, not as a band
+  c.hi.clear();
   p.curves.push_back(c);
+  // Error bars: one short vertical line per point (the band alone is faint with few points).
+  for (std::size_t k = 0; k < c.x.size(); ++k) {
+    Curve bar;
+    bar.x = {c.x[k], c.x[k]};
+    bar.y = {lo[k], hi[k]};
+    bar.colour = c.colour;
+    bar.width = 3.0f;
+    p.curves.push_back(bar);
+  }
   if (c.x.empty()) p.empty_note = "no finished run";
   return p;
 }
