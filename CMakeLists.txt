@@ -21,6 +21,12 @@ if(CHUTELAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(CHUTELAB_FUZZ "Build only the libFuzzer targets tests/fuzz/fuzz_*.cpp (clang; scripts/fuzz.sh)" OFF)
+if(CHUTELAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -28,10 +34,13 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint seals
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 RenderingAnnotation
   RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle
-  FiltersSources FiltersCore IOImage RenderingFreeType)
+  FiltersSources FiltersCore IOImage RenderingFreeType IOInfovis)
+# Off-screen OpenGL: a surfaceless Mesa EGL context (render/offscreen_gl.cpp).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 if(CHUTELAB_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -42,16 +51,32 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
 add_library(chutelab_core STATIC ${CORE_SOURCES})
 target_include_directories(chutelab_core PUBLIC src ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(chutelab_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_compile_definitions(chutelab_core PUBLIC CHUTELAB_VERSION="${PROJECT_VERSION}"
   CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Fuzzing build: the core library and one executable per target, nothing else.
+if(CHUTELAB_FUZZ)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE chutelab_core)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  # The scene fuzzer also checks the scene -> configuration step of the app layer.
+  target_sources(fuzz_scene PRIVATE src/app/configure.cpp)
+  add_executable(make_fuzz_corpus tests/fuzz/make_fuzz_corpus.cpp)
+  target_link_libraries(make_fuzz_corpus PRIVATE chutelab_core)
+  return()
+endif()
 
 # What a user looks at: VTK files, off-screen images, plots, movies.
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 if(RENDER_SOURCES)
   add_library(chutelab_render STATIC ${RENDER_SOURCES})
   target_include_directories(chutelab_render PUBLIC render)
-  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES})
+  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES} OpenGL::EGL)
   vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
 endif()
 

@@ -127,6 +127,20 @@ std::vector<KeySpec> make_schema() {
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},
       {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+      // ---- output: ParaView files and pictures (render/) ----
+      {"output.vtk_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between ParaView frames (vtk/grains_NNNNNN.vtu, vtk/contacts_NNNNNN.vtp, "
+       "run.pvd); 0 = none"},
+      {"output.vtk_grains", K::Bool, "true", 0, 0, "", "Write the grains file of each frame"},
+      {"output.vtk_contacts", K::Bool, "true", 0, 0, "", "Write the contact-network file of each frame"},
+      {"output.vtk_compressor", K::String, "\"zlib\"", 0, 0, "",
+       "Compression of the VTK files (lz4: faster, larger)", {"zlib", "lz4", "none"}},
+      {"output.snapshot_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between PNG pictures (images/<color>_NNNNNN.png); 0 = none"},
+      {"output.snapshot_color", K::String, "\"sliding\"", 0, 0, "",
+       "Colouring of the pictures", {"sliding", "coordination", "velocity"}},
+      {"output.snapshot_width", K::Integer, "1600", 16, 8192, "px", "Picture width"},
+      {"output.snapshot_height", K::Integer, "1200", 16, 8192, "px", "Picture height"},
       // ---- health checks ----
       {"health.interval", K::Number, "0.5", 1e-6, 1e6, "sqrt(d/g)",
        "Time between health checks (NaN, overlaps, escapes, energy balance)"},
@@ -138,6 +152,11 @@ std::vector<KeySpec> make_schema() {
        "How far below the base surface a flowing grain centre may go before the run stops"},
       {"health.max_height", K::Number, "1000.0", 1.0, 1e7, "d",
        "How far above the base surface a grain may go before the run stops"},
+      // ---- checkpoints (docs/reliability.md) ----
+      {"checkpoint.interval", K::Number, "50.0", 0.0, 1e7, "sqrt(d/g)",
+       "Simulated time between checkpoints in <run>/checkpoints/ (0 = only when interrupted "
+       "by SIGINT / SIGTERM)"},
+      {"checkpoint.keep", K::Integer, "3", 1, 1000, "", "Newest checkpoints kept; older ones are deleted"},
   };
 }
 }  // namespace
