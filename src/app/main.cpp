@@ -1,10 +1,27 @@
 // chutelab: the command line. Subcommands live in their drivers' files (see commands.hpp).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "app/commands.hpp"
 
+namespace {
+// The classroom commands run on shared or busy machines, where OpenMP threads that spin while
+// waiting make a two-thread run many times slower. libgomp reads OMP_WAIT_POLICY once, when it
+// is loaded, so when it is unset the process starts itself again with it set to passive.
+void passive_omp_wait_for_classroom_commands(int argc, char** argv) {
+  if (argc < 2 || std::getenv("OMP_WAIT_POLICY")) return;
+  if (std::strcmp(argv[1], "demo") != 0 && std::strcmp(argv[1], "live") != 0) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 0);
+  ::execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  passive_omp_wait_for_classroom_commands(argc, argv);
   CLI::App app{"ChuteLab: DEM simulations of dense granular flows down a bumpy incline"};
   app.set_version_flag("--version", std::string("chutelab ") + CHUTELAB_VERSION);
   app.require_subcommand(1);
