@@ -42,7 +42,7 @@ TEST(LiveMode, SteeredThroughStandardInput) {
   std::ofstream(d / "tiny.toml") << "seed = 2\n[box]\nlx = 6.0\nly = 6.0\nh = 3.0\n[contact]\nk_n = 5.6e3\nmu = 0.3\n"
                                     "[time]\nn_c = 20\n[base]\npack_height = 5.0\ncache_dir = \"" +
                                         (d / "cache").string() + "\"\n[flow]\ntheta_deg = 26.0\n";
-  std::ofstream(d / "commands.txt") << "set mu 0.8\nfly away\nset theta 27\npause\nresume\nhelp\nquit\n";
+  std::ofstream(d / "commands.txt") << "set mu 0.8\nfly away\nset theta 27\npause\ncolor velocity\nresume\nsnapshot\nhelp\nquit\n";
   const std::string cmd = std::string(CHUTELAB_BINARY) + " live " + (d / "tiny.toml").string() + " --out " +
                           (d / "live").string() + " -j 1 --settle 0.5 --frame-interval 0.2 < " +
                           (d / "commands.txt").string() + " > " + (d / "out.txt").string() + " 2> " +
@@ -66,6 +66,15 @@ TEST(LiveMode, SteeredThroughStandardInput) {
   EXPECT_NE(log.str().find("set mu 0.8"), std::string::npos);
   EXPECT_EQ(log.str().find("fly"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "live" / "live.html"));
+  // Frames were written (atomically: no temporary file left), and the snapshot command's picture.
+  EXPECT_GT(fs::file_size(d / "live" / "live.png"), 1000u);
+  EXPECT_FALSE(fs::exists(d / "live" / "live.png.tmp.png"));
+  EXPECT_GT(fs::file_size(d / "live" / "snapshot_1.png"), 1000u);
+  EXPECT_EQ(j["color"].get<std::string>(), "velocity");
+  EXPECT_FALSE(j["paused"].get<bool>());
+  for (const char* c : {"pause", "color velocity", "resume", "snapshot", "quit"})
+    EXPECT_NE(log.str().find(c), std::string::npos) << c;
+  EXPECT_NE(out.str().find("paused"), std::string::npos);
   // Replaying the log reproduces the same parameter changes.
   const std::string rep = std::string(CHUTELAB_BINARY) + " live " + (d / "tiny.toml").string() + " --out " +
                           (d / "replay").string() + " -j 1 --settle 0.5 --frame-interval 0.2 --duration 1 --replay " +

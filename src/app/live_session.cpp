@@ -153,7 +153,11 @@ bool LiveSession::apply(const std::string& raw) {
     case LiveCommand::SetMu: p.mu = cmd->value; e_.set_model(p); echo("mu = " + std::to_string(p.mu)); break;
     case LiveCommand::SetEn: p.e_n = cmd->value; e_.set_model(p); echo("e_n = " + std::to_string(p.e_n)); break;
     case LiveCommand::SetTheta: e_.set_theta(cmd->value); echo("theta = " + std::to_string(cmd->value) + " deg"); break;
-    case LiveCommand::Color: opt_.color = cmd->text; echo("colour by " + cmd->text); break;
+    case LiveCommand::Color:
+      opt_.color = cmd->text;
+      echo("colour by " + cmd->text);
+      if (paused_) frame();  // otherwise the next frame shows it (a frame is one recorded step)
+      break;
     case LiveCommand::Snapshot: {
       e_.advance_recording();
       const std::string png = opt_.dir + "/snapshot_" + std::to_string(++snapshots_) + ".png";
@@ -161,7 +165,7 @@ bool LiveSession::apply(const std::string& raw) {
       echo("snapshot " + png);
       break;
     }
-    case LiveCommand::Pause: paused_ = true; echo("paused"); break;
+    case LiveCommand::Pause: paused_ = true; echo("paused"); frame(); break;  // the page says so at once
     case LiveCommand::Resume: paused_ = false; echo("resumed"); break;
     case LiveCommand::Quit: quit_ = true; echo("quit"); break;
     case LiveCommand::Help: echo(live_help()); break;
@@ -215,14 +219,17 @@ void LiveSession::write_outputs(const Snapshot& s, const InstantAverages& a) {
   write_text_atomic(opt_.dir + "/live.html", h.str());
 }
 
+void LiveSession::render_live_png(const Snapshot& s) {
+  if (!render_) return;
+  const std::string tmp = opt_.dir + "/live.png.tmp.png";
+  render_(s, opt_.color, tmp);
+  std::rename(tmp.c_str(), (opt_.dir + "/live.png").c_str());  // atomic: viewers never see half a file
+}
+
 void LiveSession::frame() {
   e_.advance_recording();
   const Snapshot s = e_.snapshot("live");
-  if (render_) {
-    const std::string tmp = opt_.dir + "/live.png.tmp.png";
-    render_(s, opt_.color, tmp);
-    std::rename(tmp.c_str(), (opt_.dir + "/live.png").c_str());  // atomic: viewers never see half a file
-  }
+  render_live_png(s);
   write_outputs(s, instant_averages(s));
 }
 

@@ -53,6 +53,7 @@ class LiveSession {
 
  private:
   void frame();
+  void render_live_png(const Snapshot& s);
   void write_outputs(const Snapshot& s, const InstantAverages& a);
   void echo(const std::string& msg);
 
