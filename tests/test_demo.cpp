@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -166,6 +167,18 @@ TEST(DemoDriver, TinyDemoEndToEnd) {
   EXPECT_GT(r.points[0].chi.v, r.points[1].chi.v);
   EXPECT_NE(txt.str().find("fewer sliding contacts"), std::string::npos) << txt.str();
   EXPECT_NE(txt.str().find("sliding contacts dissipate"), std::string::npos);
+  // The split quoted is the profile module's exact one (energy tallies over the window).
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto s = nlohmann::json::parse(std::ifstream(d / "out" / (k ? "mu_1" : "mu_0.2") / "summary.json"));
+    const auto& ex = s["dissipation"]["exact"];
+    const double sl = ex["sliding"].get<double>(), no = ex["normal"].get<double>(), ta = ex["tangential"].get<double>();
+    ASSERT_GT(sl + no + ta, 0.0);
+    EXPECT_NEAR(r.points[k].sliding_share, sl / (sl + no + ta), 1e-12);
+    EXPECT_NEAR(r.points[k].sliding_share + r.points[k].normal_share, 1.0, 1e-12);  // γ_t = 0
+    char pct[32];
+    std::snprintf(pct, sizeof pct, "%.0f %% / %.0f %%", 100 * r.points[k].sliding_share, 100 * r.points[k].normal_share);
+    EXPECT_NE(txt.str().find(pct), std::string::npos) << pct << "\n" << txt.str();
+  }
   const auto dj = nlohmann::json::parse(std::ifstream(d / "out" / "demo.json"));
   EXPECT_EQ(dj["runs"].size(), 2u);
   EXPECT_TRUE(dj["verdict"].contains("vx_non_monotonic"));

@@ -148,14 +148,14 @@ std::string fmt_measured(const Measured& m) {
 
 std::string demo_table_markdown(const std::vector<DemoPoint>& pts) {
   std::ostringstream o;
-  o << "| μ | ⟨V_x⟩ (√(gd)) | ⟨T⟩ (gd) | ⟨Z_c⟩ | ⟨χ⟩ | ζ = ⟨χ⟩⟨Z_c⟩ | sliding share of dissipation | drift of ⟨V_x⟩ | regime | wall s |\n"
+  o << "| μ | ⟨V_x⟩ (√(gd)) | ⟨T⟩ (gd) | ⟨Z_c⟩ | ⟨χ⟩ | ζ = ⟨χ⟩⟨Z_c⟩ | dissipated by sliding / normal damping | drift of ⟨V_x⟩ | regime | wall s |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : pts) {
     char drift[32];
     std::snprintf(drift, sizeof drift, "%+.1f %%", 100 * p.drift_vx);
     o << "| " << mu_text(p.mu) << " | " << fmt_measured(p.vx) << " | " << fmt_measured(p.T) << " | "
       << fmt_measured(p.Zc) << " | " << fmt_measured(p.chi) << " | " << fmt_measured(p.zeta) << " | "
-      << (p.has_dissipation ? percent(p.sliding_share) : "n/a") << " | " << drift << " | "
+      << (p.has_dissipation ? percent(p.sliding_share) + " / " + percent(p.normal_share) : "n/a") << " | " << drift << " | "
       << (p.regime.empty() ? "?" : p.regime) << " | " << fmt_value(p.wall_s, 3) << " |\n";
   }
   return o.str();

@@ -17,7 +17,7 @@ const std::vector<DemoKeyDoc>& demo_keys() {
        "Grain–grain friction of each panel, in the order shown (at least one low, one near 0.5, one high)"},
       {"demo.parallel", "integer", "2", "[1, 64]", "Runs at a time (the demo is sized for 2 cores)"},
       {"demo.threads_per_run", "integer", "1", "[1, 256]", "OpenMP threads of each run"},
-      {"demo.frames", "integer", "12", "[1, 1000]", "Frames of the movie, spread over the measuring stage"},
+      {"demo.frames", "integer", "12", "[1, 1000]", "Frames of the movie, evenly spread over the shortest run (the same simulated times in every panel)"},
       {"demo.color", "string", "\"sliding\"", "sliding, coordination, velocity", "Colouring of the pictures"},
       {"demo.panel_width", "integer", "480", "[16, 4096] px", "Width of one panel"},
       {"demo.panel_height", "integer", "360", "[16, 4096] px", "Height of one panel"},

@@ -52,12 +52,6 @@ RgbImage side_by_side(const std::vector<RgbImage>& panels) {
   return out;
 }
 
-std::string mu_text(double mu) {
-  std::ostringstream o;
-  o << mu;
-  return o.str();
-}
-
 Panel versus_mu(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q, const std::string& y_title) {
   Panel p;
   p.x_title = "grain friction μ";
@@ -98,7 +92,9 @@ std::vector<std::string> demo_render_sets(const DemoSpec& spec, double run_durat
   // at the same simulated times in every run: the movie's frames line up across panels.
   std::ostringstream o;
   o.precision(10);
-  o << "output.vtk_interval=" << run_duration / std::max(1, spec.frames);
+  // Frames fall at k·interval, k = 1, 2, …: frames + 1 intervals give `frames` frames before the
+  // shortest run ends (its last instant is not an output time).
+  o << "output.vtk_interval=" << run_duration / (std::max(1, spec.frames) + 1);
   return {o.str(), "output.vtk_grains=true", "output.vtk_contacts=false"};
 }
 
