@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -66,6 +68,26 @@ TEST(GuardedRead, UnreadableInitialStateIsBadInputBeforeAnythingRuns) {
   EXPECT_EQ(run_cli({"run", dir + "/scene.toml", "-o", dir + "/run", "-q"}, &out), 2) << out;
   EXPECT_NE(out.find("initial_state: cannot read '" + dir + "/half.h5'"), std::string::npos) << out;
   fs::remove_all(dir);
+}
+
+// A file probed once (or written by this process) is not probed again while it is unchanged:
+// the demo's two runs in threads then never fork while the other is inside libhdf5.
+TEST(GuardedRead, AnUnchangedFileIsProbedOnceAChangedOneAgain) {
+  const fs::path d = fresh_dir("guarded-once");
+  const std::string f = (d / "base.h5").string();
+  std::ofstream(f) << "abc";
+  const auto refuse = [] { throw std::runtime_error("probed again"); };
+  EXPECT_THROW(probe_read(f, refuse), GuardedReadError);  // a failed probe is not remembered
+  EXPECT_THROW(probe_read(f, refuse), GuardedReadError);
+  EXPECT_NO_THROW(probe_read(f, [] {}));
+  EXPECT_NO_THROW(probe_read(f, refuse));  // the same file: not probed again
+  std::ofstream(f) << "abcd";              // changed (size): probed again
+  EXPECT_THROW(probe_read(f, refuse), GuardedReadError);
+  const std::string g = (d / "ours.h5").string();
+  std::ofstream(g) << "written here";
+  trust_file(g);
+  EXPECT_NO_THROW(probe_read(g, refuse));
+  fs::remove_all(d);
 }
 
 }  // namespace

@@ -246,6 +246,7 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
       try {
         write_grains(tmp.string(), base, cfg.box, z_top);
         fs::rename(tmp, file);
+        trust_file(file.string());  // ours: later runs in this process read it without a probe
       } catch (const std::exception& e) {
         fs::remove(tmp, ec);
         log(std::string("could not cache the base: ") + e.what());

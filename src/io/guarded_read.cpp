@@ -2,16 +2,61 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 namespace chute {
 
+namespace {
+
+// What identifies one version of a file: size and modification time (ns). Empty when stat fails.
+using FileVersion = std::tuple<long long, long long, long long>;
+bool file_version(const std::string& path, FileVersion* v) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  *v = FileVersion(static_cast<long long>(st.st_size), static_cast<long long>(st.st_mtim.tv_sec),
+                   static_cast<long long>(st.st_mtim.tv_nsec));
+  return true;
+}
+
+std::mutex& trusted_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, FileVersion>& trusted() {
+  static std::map<std::string, FileVersion> t;
+  return t;
+}
+
+bool is_trusted(const std::string& path) {
+  FileVersion v;
+  if (!file_version(path, &v)) return false;
+  std::lock_guard<std::mutex> l(trusted_mutex());
+  const auto it = trusted().find(path);
+  return it != trusted().end() && it->second == v;
+}
+
+}  // namespace
+
+void trust_file(const std::string& path) {
+  FileVersion v;
+  if (!file_version(path, &v)) return;
+  std::lock_guard<std::mutex> l(trusted_mutex());
+  trusted()[path] = v;
+}
+
 void probe_read(const std::string& path, const std::function<void()>& read) {
+  if (is_trusted(path)) return;
+  FileVersion before;
+  const bool known = file_version(path, &before);
   int fd[2];
   if (::pipe(fd) != 0) throw GuardedReadError("cannot check '" + path + "': no pipe");
   const pid_t pid = ::fork();
@@ -55,7 +100,14 @@ void probe_read(const std::string& path, const std::function<void()>& read) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    FileVersion after;
+    if (known && file_version(path, &after) && after == before) {
+      std::lock_guard<std::mutex> l(trusted_mutex());
+      trusted()[path] = after;
+    }
+    return;
+  }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 1 && !msg.empty()) throw GuardedReadError(msg);
   // A signal, or (under AddressSanitizer) an error exit without a message: a crash.
   const std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))

@@ -17,6 +17,13 @@ struct GuardedReadError : std::runtime_error {
 // Runs read() in a child process. Returns when it finished without an exception; otherwise
 // throws GuardedReadError with the exception's message, or saying that the HDF5 library
 // crashed on path. read() must not need anything the child would have to hand back.
+// A file this process already probed successfully, or wrote itself (trust_file), and that has
+// not changed since (same size and modification time) is not probed again: forking while
+// another thread is inside libhdf5 (the demo runs two chutes in threads) hands the child a
+// locked HDF5 mutex, and the child then waits forever.
 void probe_read(const std::string& path, const std::function<void()>& read);
+
+// Marks path, as it is now, as safe to read without a probe (this process wrote it).
+void trust_file(const std::string& path);
 
 }  // namespace chute
