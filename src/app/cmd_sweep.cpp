@@ -186,35 +186,15 @@ int run_sweep(const SweepArgs& a) {
                   r.error.empty() ? "" : (" - " + r.error).c_str());
     std::fflush(stdout);
   };
-  auto start = [&](ProcessPool& pool, std::size_t i) {
-    try {
-      pool.start(i, plans[i].action);
-      if (!a.quiet) std::printf("start %s%s%s\n", spec.points[i].name.c_str(), plans[i].note.empty() ? "" : ": ", plans[i].note.c_str());
-    } catch (const std::exception& e) {
-      results[i].status = "failed";
-      results[i].error = e.what();
-      done(i);
-    }
-    std::fflush(stdout);
-  };
-
   if (distributed) {
     release.armed = false;
     mpi_coordinate(spec, plans, opts, results, done, mpi.size());
   } else {
-    ProcessPool pool(spec, opts, std::size_t(at_once));
-    while ((!pending.empty() && !stop_requested()) || pool.running() > 0) {
-      while (!stop_requested() && pool.has_room() && !pending.empty()) {
-        start(pool, pending.front());
-        pending.pop_front();
-      }
-      auto finished_now = pool.reap();
-      for (auto& [i, r] : finished_now) {
-        results[i] = r;
-        done(i);
-      }
-      if (finished_now.empty()) sleep_briefly();
-    }
+    auto started = [&](std::size_t i) {
+      if (!a.quiet) std::printf("start %s%s%s\n", spec.points[i].name.c_str(), plans[i].note.empty() ? "" : ": ", plans[i].note.c_str());
+      std::fflush(stdout);
+    };
+    run_points_locally(spec, plans, opts, std::size_t(at_once), results, started, done);
   }
 
   const SweepTable table = build_table(spec, plans, results);

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   chute::add_bench_commands(app);
   chute::add_live_command(app);
   chute::add_sweep_command(app);
+  chute::add_tradeoff_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

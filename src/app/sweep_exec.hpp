@@ -3,6 +3,7 @@
 // fails that point only), with its output in <point>/run.log. A ProcessPool keeps up to N
 // children going; local sweeps and each MPI rank use one.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +66,14 @@ class ProcessPool {
   std::size_t capacity_;
   std::vector<Kid> kids_;
 };
+
+// Runs the points whose plan is Run or Resume on this machine, up to `jobs` at once, in order,
+// until all have ended or a stop was requested (install_stop_handlers). results[i] is filled as
+// point i ends; on_start / on_done report each (a point that could not start is "failed").
+void run_points_locally(const SweepSpec& s, const std::vector<PointPlan>& plans, const ExecOptions& o,
+                        std::size_t jobs, std::vector<PointResult>& results,
+                        const std::function<void(std::size_t)>& on_start,
+                        const std::function<void(std::size_t)>& on_done);
 
 // SIGINT / SIGTERM to the sweep: stop handing out runs, forward one SIGTERM to the running ones.
 void install_stop_handlers();

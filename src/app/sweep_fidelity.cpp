@@ -86,24 +86,33 @@ Fidelity fidelity_preset(const std::string& name, const std::string& key) {
                             (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; allowed: one of" + list);
 }
 
+namespace {
+std::vector<std::string> field_overrides(const FidelityField& fld, double v, const std::vector<std::string>& stage_names) {
+  const std::string value = num(v);
+  if (!fld.stage_name || stage_names.empty()) return {std::string(fld.scene_key) + "=" + value};
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < stage_names.size(); ++i)
+    if (stage_names[i] == fld.stage_name) out.push_back("stage[" + std::to_string(i) + "].duration=" + value);
+  if (out.empty())
+    throw SceneError(std::string("fidelity.") + fld.name,
+                     std::string("the base scene has [[stage]] blocks but none named \"") + fld.stage_name +
+                         "\" to take this duration; name the stage so or use the default protocol");
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> fidelity_field_overrides(const std::string& field, double value,
+                                                  const std::vector<std::string>& stage_names) {
+  for (const auto& fld : fidelity_fields())
+    if (field == fld.name) return field_overrides(fld, value, stage_names);
+  throw SceneError("fidelity." + field, "unknown fidelity field");
+}
+
 std::vector<std::string> fidelity_overrides(const Fidelity& f, const std::vector<std::string>& stage_names) {
   std::vector<std::string> out;
   for (const auto& fld : fidelity_fields()) {
-    const std::string value = num(f.*fld.member);
-    if (!fld.stage_name || stage_names.empty()) {
-      out.push_back(std::string(fld.scene_key) + "=" + value);
-      continue;
-    }
-    bool found = false;
-    for (std::size_t i = 0; i < stage_names.size(); ++i)
-      if (stage_names[i] == fld.stage_name) {
-        out.push_back("stage[" + std::to_string(i) + "].duration=" + value);
-        found = true;
-      }
-    if (!found)
-      throw SceneError(std::string("fidelity.") + fld.name,
-                       std::string("the base scene has [[stage]] blocks but none named \"") + fld.stage_name +
-                           "\" to take this duration; name the stage so or use the default protocol");
+    auto o = field_overrides(fld, f.*fld.member, stage_names);
+    out.insert(out.end(), o.begin(), o.end());
   }
   return out;
 }

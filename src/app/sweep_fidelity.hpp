@@ -38,6 +38,12 @@ Fidelity fidelity_preset(const std::string& name, const std::string& key = "fide
 // no stage of its name to go to.
 std::vector<std::string> fidelity_overrides(const Fidelity& f, const std::vector<std::string>& stage_names);
 
+// One fidelity field (by its name in fidelity_fields()) set to `value`, as scene overrides: its
+// scene key, or for a duration in a scene with [[stage]] blocks, the duration of every stage of
+// its name. Throws SceneError like fidelity_overrides.
+std::vector<std::string> fidelity_field_overrides(const std::string& field, double value,
+                                                  const std::vector<std::string>& stage_names);
+
 // One line saying what the fidelity is, for every table and figure ("fast: k_n = k0/100, ...").
 // Fields whose scene key the sweep sets itself are shown as "varied" or "set".
 std::string fidelity_label(const Fidelity& f, const std::set<std::string>& varied_keys,
