@@ -125,6 +125,29 @@ TEST(Extremes, EnergyBalanceConvergesWithTheTimeStep) {
   EXPECT_LT(rb, 0.005);
 }
 
+TEST(Extremes, DensePackHoldsAtEveryRestitution) {
+  // Binary collisions hit e_n in test_binary_collision.cpp; here a dense pile flows at each
+  // target without blowing up: health checks pass, the energy balance closes, overlaps stay small.
+  for (double e : {0.1, 0.5, 0.99}) {
+    nlohmann::json s;
+    ASSERT_EQ(run_small("en" + std::to_string(int(100 * e)),
+                        {"contact.e_n=" + std::to_string(e), "flow.theta_deg=24", "protocol.erase_duration=0",
+                         "protocol.relax_duration=2", "protocol.measure_duration=0", "health.interval=0.25"},
+                        &s),
+              0)
+        << "e_n = " << e;
+    // Strong damping is integrated less exactly: at e_n = 0.1 the residual is 1.1 %, 0.41 %, 0.08 %
+    // at n_c = 50, 100, 200 (it converges with dt; 1e-4 at e_n = 0.5 and 0.99).
+    std::printf("e_n = %.2f: energy residual %.2e, overlap max %.3g d\n", e,
+                s["health"]["energy_residual"].get<double>(), s["health"]["overlap_max"].get<double>());
+    EXPECT_LT(std::fabs(s["health"]["energy_residual"].get<double>()), 0.02) << "e_n = " << e;
+    EXPECT_LT(s["health"]["overlap_max"].get<double>(), 0.05) << "e_n = " << e;
+    const double ke = s["final_kinetic_energy"].get<double>() / s["N_flowing"].get<double>();
+    EXPECT_TRUE(std::isfinite(ke)) << "e_n = " << e;
+    EXPECT_LT(ke, 10.0) << "e_n = " << e;  // 2 time units of free fall from rest would give ~2 per grain
+  }
+}
+
 TEST(Extremes, VeryStiffGrainsBalanceEnergy) {
   nlohmann::json s;
   ASSERT_EQ(run_small("stiff", {"contact.k_n=5.6e7", "box.h=2", "flow.theta_deg=28", "protocol.erase_duration=0",

@@ -174,6 +174,10 @@ TEST(TradeoffPlan, OneAxisAtATimeFromTheReferenceWithWarmStart) {
   const std::string init = "initial_state=\"" + fs::absolute(dir + "/out/" + p.prepare.points[0].name + "/final_state.h5").lexically_normal().string() + "\"";
   EXPECT_NE(std::find(ls.begin(), ls.end(), init), ls.end());
 
+  // A fixed γ_n would change e_n with k_n: refused.
+  const std::string fixed = testing::write_scene(
+      dir, "fixed", "[box]\nlx = 6.0\nly = 6.0\nh = 3.0\n[contact]\nk_n = 5.6e3\ndamping = \"per_mass\"\ngamma_n = 50.0\n");
+  EXPECT_THROW(plan_tradeoff(fixed, TradeoffOptions{}, dir, true), SceneError);
   o.axes = {"k_n", "stiffness"};
   EXPECT_THROW(plan_tradeoff(scene, o, dir, true), SceneError);
   o.axes = {"k_n"};
@@ -227,6 +231,23 @@ std::string read_text(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+TEST(Health, RunPrintsEnergyResidualAndOverlaps) {
+  const std::string dir = testing::temp_dir("health-print");
+  const std::string scene = tiny_scene(dir);
+  const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(CHUTELAB_BINARY) + " run " + scene + " --out " + dir +
+                          "/run --threads 1 --set protocol.measure_duration=0 > " + dir + "/log.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string log = read_text(dir + "/log.txt");
+  const auto s = testing::read_json(dir + "/run/summary.json");
+  char expect[64];
+  std::snprintf(expect, sizeof expect, "energy balance residual %.2e", s["health"]["energy_residual"].get<double>());
+  EXPECT_NE(log.find(expect), std::string::npos) << log;
+  std::snprintf(expect, sizeof expect, "overlaps mean %.2e d", s["health"]["overlap_mean"].get<double>());
+  EXPECT_NE(log.find(expect), std::string::npos) << log;
+  EXPECT_NE(log.find("rule of thumb: mean below 0.01 d holds"), std::string::npos) << log;
+  fs::remove_all(dir);
 }
 
 // tradeoff.csv as rows of column → cell (cells with commas are quoted).

@@ -295,6 +295,16 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
                          StateMeta{cfg.box, record.z_base, scene.resolved_toml()});
     write_text_atomic(dir + "/summary.json", sum.dump(2) + "\n");
     if (summary_out) *summary_out = sum;
+    if (sum.contains("health")) {
+      const auto& h = sum["health"];
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "health: energy balance residual %.2e (relative); overlaps mean %.2e d, max %.2e d "
+                    "(rule of thumb: mean below %.3g d %s)",
+                    h.value("energy_residual", 0.0), h.value("overlap_mean", 0.0), h.value("overlap_max", 0.0),
+                    h.value("overlap_rule", 0.0), h.value("overlap_rule_ok", true) ? "holds" : "NOT met");
+      log(line);
+    }
     log("done in " + std::to_string(outcome.wall_s) + " s (" +
         std::to_string(outcome.particle_steps_per_s / 1e6) + " M particle-steps/s); results in " + dir);
     return 0;

@@ -84,6 +84,13 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   p.t_relax = o.relax >= 0 ? o.relax : scene_duration(sc, "relax", "protocol.relax_duration");
   std::vector<std::string> stages;
   for (std::size_t i = 0; i < sc.stage_count(); ++i) stages.push_back(sc.stage_str(i, "name"));
+  // γ_n must follow k_n so that every fidelity has the same restitution: restitution damping
+  // derives it per pair, per_mass damping from e_n unless the scene fixes contact.gamma_n.
+  const bool varies_k = std::find(o.axes.begin(), o.axes.end(), "k_n") != o.axes.end() || o.k_n.size() == 1;
+  if (varies_k && sc.str("contact.damping") == "per_mass" && sc.num("contact.gamma_n") > 0)
+    throw SceneError("contact.gamma_n", "value " + num(sc.num("contact.gamma_n")) +
+                                            " fixes the damping, so e_n would change with k_n across the study; "
+                                            "allowed: 0 (derive γ_n from e_n at every stiffness)");
   const bool warm = o.prepare > 0;
   if (warm && sc.stage_count() > 0) {
     bool has_erase = false;
