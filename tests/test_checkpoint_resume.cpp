@@ -78,7 +78,7 @@ class Resume : public ::testing::Test {
     EXPECT_GE(files, 2u);  // final_state.h5 and scene.toml at least
     auto a = summary(ref), b = summary(dir);
     EXPECT_GE(b["resumes"].get<int>(), 1);
-    for (const char* k : {"wall_s", "particle_steps_per_s", "memory_bytes_per_grain", "resumes", "base_source",
+    for (const char* k : {"wall_s", "cpu_s", "particle_steps_per_s", "memory_bytes_per_grain", "resumes", "base_source",
                           "base_build_s"}) {
       a.erase(k);
       b.erase(k);

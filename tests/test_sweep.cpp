@@ -66,6 +66,7 @@ bool same_results(const std::vector<std::map<std::string, std::string>>& a,
     auto strip = [](std::map<std::string, std::string> r) {
       r.erase("wall_s");
       r.erase("particle_steps_per_s");
+      r.erase("cpu_s");
       return r;
     };
     if (strip(a[i]) != strip(b[i])) return false;
@@ -156,7 +157,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   for (std::size_t i = 0; i < local.size(); ++i) {
     ASSERT_EQ(mpi[i].size(), local[i].size());
     for (auto& [col, v] : local[i]) {
-      if (col != "wall_s" && col != "particle_steps_per_s") {
+      if (col != "wall_s" && col != "cpu_s" && col != "particle_steps_per_s") {
         EXPECT_EQ(mpi[i].at(col), v) << names[i] << " " << col;
       }
     }

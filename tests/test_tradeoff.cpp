@@ -199,6 +199,10 @@ TEST(TradeoffTable, DeviationsFromConstructedRunFolders) {
   results[1].summary = summary(0.60, 0.003, 3.1, 0.2, 0.15, nullptr);
   results[1].summary["wall_s"] = 2.0;
   results[1].summary["threads"] = 1;
+  results[1].summary["cpu_s"] = 1.5;
+  results[1].summary["steps"] = 1000;
+  results[1].summary["N_flowing"] = 100;
+  results[1].summary["N_base"] = 50;
   results[1].summary["health"] = {{"overlap_mean", 0.004}, {"overlap_max", 0.03}, {"overlap_rule_ok", true}};
   write_profiles(dir + "/reference", 1.0);
   write_profiles(dir + "/kn_k0-10", 1.05);
@@ -214,7 +218,9 @@ TEST(TradeoffTable, DeviationsFromConstructedRunFolders) {
   EXPECT_EQ(t.cell(1, "phi_significant"), "1");
   EXPECT_EQ(t.cell(1, "vx_significant"), "0");
   EXPECT_EQ(t.cell(1, "profile_phi_l2"), "0.05");
-  EXPECT_EQ(t.cell(1, "core_s"), "2");
+  EXPECT_EQ(t.cell(1, "cpu_s"), "1.5");
+  EXPECT_EQ(t.cell(1, "particle_steps"), "150000");
+  EXPECT_EQ(t.cell(1, "particle_steps_per_cpu_s"), "100000");
   EXPECT_EQ(t.cell(1, "overlap_rule_ok"), "1");
   EXPECT_EQ(t.cell(0, "phi"), "0.58");
   const std::string text = tradeoff_text(rows);
@@ -305,6 +311,8 @@ TEST(TradeoffRun, TinyStudyEndToEndAndResumed) {
   const double phi = ref["averages"]["phi"], phi_kn = kn["averages"]["phi"];
   EXPECT_NEAR(std::stod(rows[1].at("phi_dev")), (phi_kn - phi) / phi, 1e-5 * std::abs(phi));
   EXPECT_NEAR(std::stod(rows[0].at("overlap_mean")), ref["health"]["overlap_mean"].get<double>(), 1e-6);
+  EXPECT_GT(ref["cpu_s"].get<double>(), 0.0);
+  EXPECT_LE(ref["cpu_s"].get<double>(), 1.05 * ref["wall_s"].get<double>() + 0.01);  // one thread
   EXPECT_FALSE(rows[2].at("profile_vx_l2").empty());
   EXPECT_GT(std::stod(rows[2].at("profile_vx_l2")), 0.0);
   // Half the averaging time: the reference's window cut in two (same start, shorter).

@@ -266,6 +266,7 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     sum["neighbor_builds"] = engine->neighbor_builds();
     sum["memory_bytes_per_grain"] = double(engine->memory_bytes()) / double(engine->grains().size());
     sum["wall_s"] = outcome.wall_s;  // of this process (since the resume, when resumed)
+    sum["cpu_s"] = outcome.cpu_s;    // likewise; wall_s x threads overstates it on a loaded machine
     sum["particle_steps_per_s"] = outcome.particle_steps_per_s;
     sum["final_kinetic_energy"] = kinetic_energy(engine->grains());
     sum["final_rotational_energy"] = rotational_energy(engine->grains());

@@ -3,8 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 namespace chute {
+
+namespace {
+double process_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+}  // namespace
 
 Runner::Runner(Engine& e, std::vector<Stage> stages, Progress* progress)
     : e_(e), stages_(std::move(stages)), progress_(progress) {
@@ -26,6 +35,7 @@ Snapshot Runner::snapshot() const {
 RunOutcome Runner::run(const std::atomic<bool>* stop) {
   RunOutcome out;
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   const std::int64_t step0 = e_.step();
   const double dt = e_.model().dt;
   const double n = static_cast<double>(e_.grains().size());
@@ -105,6 +115,7 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
     progress_->done();
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.cpu_s = process_cpu_seconds() - cpu0;
   out.particle_steps_per_s = pss();
   return out;
 }

@@ -28,6 +28,7 @@ using CheckpointHook = std::function<void(const RunnerPosition&)>;
 
 struct RunOutcome {
   double wall_s = 0;
+  double cpu_s = 0;  // CPU time of the process (all threads) over the same span: the cost on a shared machine
   double particle_steps_per_s = 0;
   bool interrupted = false;  // a stop was requested (signal) before the end
   std::vector<std::string> stage_end;  // per stage: "duration", "arrested", "steady", ...

@@ -16,10 +16,10 @@ namespace chute {
 namespace {
 
 // |dev| in % against log10(core-seconds), one series per observable; each point is one
-// fidelity, its error bar the 2σ noise level as a shaded band.
+// fidelity.
 Panel pareto_panel(const std::vector<TradeoffRow>& rows, bool profiles, const std::vector<std::string>& names) {
   Panel p;
-  p.x_title = "log10 cost (core-seconds of the run)";
+  p.x_title = "log10 cost (CPU seconds of the run)";
   p.y_title = profiles ? "profile L2 distance from reference (%)" : "|deviation| of depth average (%)";
   p.legend = true;
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -32,9 +32,11 @@ Panel pareto_panel(const std::vector<TradeoffRow>& rows, bool profiles, const st
       const std::vector<Deviation>& ds = profiles ? r.profiles : r.averages;
       for (const auto& d : ds) {
         if (d.observable != names[k] || !std::isfinite(d.dev)) continue;
-        const double wall = r.summary.value("wall_s", NAN) * r.summary.value("threads", 1.0);
-        if (!(wall > 0)) continue;
-        c.x.push_back(std::log10(wall));
+        // CPU time: on a shared machine the wall time says more about the load than the run.
+        const double cost = r.summary.contains("cpu_s") ? r.summary.value("cpu_s", NAN)
+                                                        : r.summary.value("wall_s", NAN) * r.summary.value("threads", 1.0);
+        if (!(cost > 0)) continue;
+        c.x.push_back(std::log10(cost));
         c.y.push_back(100 * std::abs(d.dev));
       }
     }

@@ -98,7 +98,7 @@ std::vector<TradeoffRow> tradeoff_rows(const TradeoffPlan& plan, const std::vect
 SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
   SweepTable t;
   t.columns = {"point", "axis", "setting", "status", "k_n", "n_c", "dt", "lx", "ly", "t_relax", "t_avg", "N_total",
-               "steps", "threads", "wall_s", "core_s", "particle_steps_per_s", "regime", "overlap_mean",
+               "steps", "particle_steps", "threads", "wall_s", "cpu_s", "particle_steps_per_s", "particle_steps_per_cpu_s", "regime", "overlap_mean",
                "overlap_max", "overlap_rule_ok", "energy_residual"};
   for (const auto& a : deviation_averages())
     for (const char* s : {"", "_err", "_dev", "_sigma", "_significant"}) t.columns.push_back(a + s);
@@ -108,12 +108,13 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
   for (const auto& r : rows) {
     const TradeoffPoint& p = *r.point;
     const nlohmann::json& s = r.summary;
-    const double threads = at(s, "/threads"), wall = at(s, "/wall_s");
+    const double n_total = at(s, "/N_flowing") + at(s, "/N_base");
+    const double wall = at(s, "/wall_s"), cpu = at(s, "/cpu_s");
     std::vector<std::string> c = {p.name, p.axis.empty() ? "reference" : p.axis, p.setting, r.status,
                                   fmt(p.k_n), fmt(p.n_c), text_at(s, "/dt"), fmt(p.lx), fmt(p.ly), fmt(p.t_relax),
-                                  fmt(p.t_avg), fmt(at(s, "/N_flowing") + at(s, "/N_base")), text_at(s, "/steps"),
-                                  text_at(s, "/threads"), fmt(wall), fmt(wall * threads),
-                                  text_at(s, "/particle_steps_per_s"), text_at(s, "/regime"),
+                                  fmt(p.t_avg), fmt(n_total), text_at(s, "/steps"), fmt(n_total * at(s, "/steps")),
+                                  text_at(s, "/threads"), fmt(wall), fmt(cpu), text_at(s, "/particle_steps_per_s"),
+                                  fmt(n_total * at(s, "/steps") / cpu), text_at(s, "/regime"),
                                   text_at(s, "/health/overlap_mean"), text_at(s, "/health/overlap_max"),
                                   text_at(s, "/health/overlap_rule_ok"), text_at(s, "/health/energy_residual")};
     const std::vector<std::string> err_ptr = {"/averages_err/phi", "/averages_err/vx", "/averages_err/T",
@@ -150,7 +151,7 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
 
 std::string tradeoff_text(const std::vector<TradeoffRow>& rows) {
   std::vector<std::vector<std::string>> cells;
-  std::vector<std::string> head = {"point", "status", "wall s", "Mstep/s", "ovl mean", "ovl max"};
+  std::vector<std::string> head = {"point", "status", "wall s", "cpu s", "Mstep/s", "ovl mean", "ovl max"};
   for (const auto& a : deviation_averages()) head.push_back(a == "bagnold_A" ? "A %" : a + " %");
   for (const auto& p : tradeoff_main_profiles()) head.push_back("L2 " + p + " %");
   cells.push_back(head);
@@ -161,7 +162,7 @@ std::string tradeoff_text(const std::vector<TradeoffRow>& rows) {
   };
   for (const auto& r : rows) {
     const nlohmann::json& s = r.summary;
-    std::vector<std::string> c = {r.point->name, r.status, fmt(at(s, "/wall_s"), "%.1f"),
+    std::vector<std::string> c = {r.point->name, r.status, fmt(at(s, "/wall_s"), "%.1f"), fmt(at(s, "/cpu_s"), "%.1f"),
                                   fmt(at(s, "/particle_steps_per_s") * 1e-6, "%.2f"),
                                   fmt(100 * at(s, "/health/overlap_mean"), "%.3f%%"),
                                   fmt(100 * at(s, "/health/overlap_max"), "%.2f%%")};
