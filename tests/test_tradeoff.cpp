@@ -200,7 +200,7 @@ TEST(TradeoffTable, DeviationsFromConstructedRunFolders) {
   results[1].summary["wall_s"] = 2.0;
   results[1].summary["threads"] = 1;
   results[1].summary["cpu_s"] = 1.5;
-  results[1].summary["steps"] = 1000;
+  results[1].summary["particle_steps_per_s"] = 75000.0;
   results[1].summary["N_flowing"] = 100;
   results[1].summary["N_base"] = 50;
   results[1].summary["health"] = {{"overlap_mean", 0.004}, {"overlap_max", 0.03}, {"overlap_rule_ok", true}};

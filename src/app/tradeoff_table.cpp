@@ -110,11 +110,13 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
     const nlohmann::json& s = r.summary;
     const double n_total = at(s, "/N_flowing") + at(s, "/N_base");
     const double wall = at(s, "/wall_s"), cpu = at(s, "/cpu_s");
+    // This run's own particle-steps (`steps` counts on from the initial state's step).
+    const double psteps = std::round(at(s, "/particle_steps_per_s") * wall);
     std::vector<std::string> c = {p.name, p.axis.empty() ? "reference" : p.axis, p.setting, r.status,
                                   fmt(p.k_n), fmt(p.n_c), text_at(s, "/dt"), fmt(p.lx), fmt(p.ly), fmt(p.t_relax),
-                                  fmt(p.t_avg), fmt(n_total), text_at(s, "/steps"), fmt(n_total * at(s, "/steps")),
+                                  fmt(p.t_avg), fmt(n_total), text_at(s, "/steps"), fmt(psteps),
                                   text_at(s, "/threads"), fmt(wall), fmt(cpu), text_at(s, "/particle_steps_per_s"),
-                                  fmt(n_total * at(s, "/steps") / cpu), text_at(s, "/regime"),
+                                  fmt(psteps / cpu), text_at(s, "/regime"),
                                   text_at(s, "/health/overlap_mean"), text_at(s, "/health/overlap_max"),
                                   text_at(s, "/health/overlap_rule_ok"), text_at(s, "/health/energy_residual")};
     const std::vector<std::string> err_ptr = {"/averages_err/phi", "/averages_err/vx", "/averages_err/T",
