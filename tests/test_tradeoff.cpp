@@ -324,6 +324,13 @@ TEST(TradeoffRun, TinyStudyEndToEndAndResumed) {
   ASSERT_EQ(std::system((cmd + " > " + dir + "/log2.txt 2>&1").c_str()), 0);
   EXPECT_EQ(read_text(dir + "/log2.txt").find("start "), std::string::npos);
   EXPECT_EQ(read_text(dir + "/study/tradeoff.csv"), first);
+  // A longer preparation makes new initial states: the fidelities started from the old ones rerun.
+  std::string longer = cmd;
+  longer.replace(longer.find("--prepare 2"), 11, "--prepare 3");
+  ASSERT_EQ(std::system((longer + " > " + dir + "/log3.txt 2>&1").c_str()), 0);
+  const std::string log3 = read_text(dir + "/log3.txt");
+  EXPECT_NE(log3.find("start prepare_6x6"), std::string::npos) << log3;
+  EXPECT_NE(log3.find("start reference: its preparation run ran again"), std::string::npos) << log3;
   // Bad options: exit code 2, nothing run.
   EXPECT_EQ(testing::run_chutelab("tradeoff " + scene + " --axes k_n,speed --out " + dir + "/bad"), 2);
   EXPECT_FALSE(fs::exists(dir + "/bad"));

@@ -97,9 +97,8 @@ nlohmann::json manifest(const TradeoffPlan& p, const TradeoffArgs& a) {
 int run_tradeoff(TradeoffArgs a) {
   a.o.axes = split(a.axes);
   TradeoffPlan plan;
-  const std::string out_guess = a.out.empty() ? "tradeoffs/" + fs::path(a.scene).stem().string() : a.out;
   try {
-    plan = plan_tradeoff(a.scene, a.o, out_guess, false);
+    plan = plan_tradeoff(a.scene, a.o, "", false);  // the folder is known once the scene's name is
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.scene.c_str(), e.what());
     return 2;
@@ -142,7 +141,14 @@ int run_tradeoff(TradeoffArgs a) {
     plan = plan_tradeoff(a.scene, a.o, out, true);
   }
   write_text_atomic(out + "/tradeoff.json", manifest(plan, a).dump(2) + "\n");
-  const std::vector<PointPlan> plans = plan_sweep(plan.ladder, out, a.force, a.threads, cost);
+  // A preparation run that ran now gives new initial states: the fidelities started from the
+  // old ones (same scene text, same initial_state path) are stale and rerun.
+  bool prepared_now = false;
+  for (auto& p : prep_plans) prepared_now = prepared_now || p.action != PointAction::Skip;
+  std::vector<PointPlan> plans = plan_sweep(plan.ladder, out, a.force || prepared_now, a.threads, cost);
+  if (prepared_now && !a.force)
+    for (auto& p : plans)
+      if (p.action == PointAction::Run) p.note = "its preparation run ran again; rerun from scratch";
   const std::vector<PointResult> results = run_spec(plan.ladder, plans, a, out);
 
   const std::vector<TradeoffRow> rows = tradeoff_rows(plan, results, out);
