@@ -3,6 +3,7 @@
 // render/ is a separate library (VTK); without it the study still writes its table.
 #if __has_include("charts.hpp")
 #define CHUTELAB_TRADEOFF_PLOTS 1
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -15,12 +16,15 @@ namespace chute {
 #ifdef CHUTELAB_TRADEOFF_PLOTS
 namespace {
 
-// |dev| in % against log10(core-seconds), one series per observable; each point is one
+constexpr double kFloorPercent = 1e-3;  // deviations below this are drawn at it (log scale)
+
+// log10 |dev| in % against log10(CPU seconds), one series per observable; each point is one
 // fidelity.
 Panel pareto_panel(const std::vector<TradeoffRow>& rows, bool profiles, const std::vector<std::string>& names) {
   Panel p;
   p.x_title = "log10 cost (CPU seconds of the run)";
-  p.y_title = profiles ? "profile L2 distance from reference (%)" : "|deviation| of depth average (%)";
+  // Both axes logarithmic: deviations span 0.01 % to several 100 %.
+  p.y_title = profiles ? "log10 profile L2 distance from reference (%)" : "log10 |deviation| of depth average (%)";
   p.legend = true;
   for (std::size_t k = 0; k < names.size(); ++k) {
     Curve c;
@@ -37,7 +41,7 @@ Panel pareto_panel(const std::vector<TradeoffRow>& rows, bool profiles, const st
                                                         : r.summary.value("wall_s", NAN) * r.summary.value("threads", 1.0);
         if (!(cost > 0)) continue;
         c.x.push_back(std::log10(cost));
-        c.y.push_back(100 * std::abs(d.dev));
+        c.y.push_back(std::log10(std::max(100 * std::abs(d.dev), kFloorPercent)));
       }
     }
     if (!c.x.empty()) p.curves.push_back(std::move(c));
