@@ -162,7 +162,8 @@ if ks:
         return [num(r[k]) for r in ks]
     def errs(k):
         return [num(r.get(k.replace("averages.", "averages_err."), "nan")) for r in ks]
-    lab = "k0/100, k0/10, k0"
+    names = {5.6e4: "k0/100", 5.6e5: "k0/10", 5.6e6: "k0", 5.6e3: "k0/1000"}
+    lab = ", ".join(names.get(num(r["k_n"]), r["k_n"]) for r in ks)
     phi, phie = vals("averages.phi"), errs("averages.phi")
     state("3c", "φ essentially insensitive to k_n", f"⟨φ⟩ ({lab}) = " +
           ", ".join(f"{fmt(v, 4)}±{fmt(e, 1)}" for v, e in zip(phi, phie)),
