@@ -39,7 +39,9 @@ Rgb viridis(double t) {
 
 Rgb curve_colour(std::size_t k) {
   static const Rgb p[] = {{0, 114, 178}, {213, 94, 0},  {0, 158, 115}, {204, 121, 167},
-                          {86, 180, 233}, {230, 159, 0}, {0, 0, 0},     {120, 120, 120}};
+                          {86, 180, 233}, {230, 159, 0}, {0, 0, 0},     {120, 120, 120},
+                          // two more, so the paper's nine-mu sweep has no colour twice
+                          {136, 34, 85},  {153, 153, 51}};
   return p[k % (sizeof p / sizeof p[0])];
 }
 
