@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks the paper's statements against the reproduction sweeps (docs/reproduction.md).
 
-Usage: python3 scripts/reproduction_check.py SWEEPS_DIR
+Usage: python3 scripts/reproduction_check.py SWEEPS_DIR [--costs]
 SWEEPS_DIR holds the output folders of the sweeps in scenes/reproduction/ (one folder per sweep
 file, named after it: mu_effect/, profiles_theta/, ...), as `chutelab sweep FILE --out DIR/NAME`
 writes them. Prints one markdown table row per statement: figure, statement, what was measured,
@@ -12,7 +12,7 @@ import math
 import os
 import sys
 
-ROOT = sys.argv[1] if len(sys.argv) > 1 else "sweeps"
+ROOT = sys.argv[1] if len(sys.argv) > 1 else "sweeps"  # then --costs: the cost table instead
 
 
 def num(v):
@@ -244,6 +244,33 @@ if mu:
     if acc:
         rows.append(f"| 8–10 | (caveat) | {acc} of {len(mu)} μ runs were still classified accelerating in their averaging window: the "
                     "gravity power exceeds the measured dissipation by the growth of kinetic energy | — |")
+
+# ---- cost of each sweep (docs/reproduction.md's wall-time table) ---------------------------
+RATE, K_REF, EXPONENT = 20.7e6, 5.6e4, 0.086  # the engine's single-core rate (src/app/sweep_plan.hpp)
+costs = []
+for sweep, fig in [("phase_diagram", "Fig. 2"), ("profiles_theta", "Figs. 3-7 (a)"), ("profiles_height", "Figs. 3-7 (b)"),
+                   ("profiles_stiffness", "Figs. 3-7 (c)"), ("mu_effect", "Figs. 8-9, 10"), ("mu_angles", "Fig. 10")]:
+    p = os.path.join(ROOT, sweep, "table.csv")
+    if not os.path.exists(p):
+        continue
+    with open(p) as f:
+        all_rows = list(csv.DictReader(f))
+    wall = cpu = 0.0
+    regimes = {}
+    for r in all_rows:
+        w, rate = num(r.get("wall_s")), num(r.get("particle_steps_per_s"))
+        if math.isnan(w) or math.isnan(rate):
+            continue
+        wall += w
+        cpu += w * rate / (RATE * (num(r["k_n"]) / K_REF) ** EXPONENT)
+        key = r.get("regime") or r.get("flow") or r.get("status")
+        regimes[key] = regimes.get(key, 0) + 1
+    ok = sum(1 for r in all_rows if r.get("status") == "ok")
+    costs.append(f"| {fig} | `scenes/reproduction/{sweep}.toml` | {ok} of {len(all_rows)} | {fmt(wall / 60, 3)} min (sum over runs) "
+                 f"| {fmt(cpu / 60, 2)} min | " + ", ".join(f"{v} {k}" for k, v in sorted(regimes.items())) + " |")
+if "--costs" in sys.argv:
+    print("\n".join(costs))
+    sys.exit(0)
 
 print("| fig. | the paper says | this reproduction measured | verdict |")
 print("|---|---|---|---|")
