@@ -175,13 +175,48 @@ Figure profile_overlay_figure(const std::vector<RunData>& runs, const std::vecto
       if (!runs[k].profiles) continue;
       Curve c = column_curve(*runs[k].profiles, "z", o.columns[q], curve_colour(k), false);
       c.label = k < labels.size() && !labels[k].empty() ? labels[k] : runs[k].name;
-      if (o.z_over_h) {
-        const double h = run_height(runs[k]);
+      const double h = run_height(runs[k]);
+      if (o.z_over_h)
         for (double& z : c.x) z = std::isfinite(h) ? z / h : NAN;
+      const double A = summary_number(runs[k].summary, "bagnold.A"), hb = bagnold_height(runs[k]);
+      const bool fit = o.columns[q] == "vx" && std::isfinite(A) && std::isfinite(hb);
+      if (fit) {  // as in the paper: symbols the simulation, solid lines the Bagnold fit
+        c.line = false;
+        c.points = true;
       }
       p.curves.push_back(c);
+      if (fit) {
+        Curve b;
+        b.colour = c.colour;
+        b.width = 1.5f;
+        for (int i = 0; i <= 100; ++i) {
+          const double z = hb * i / 100.0;
+          b.x.push_back(o.z_over_h && std::isfinite(h) ? z / h : z);
+          b.y.push_back(A * (std::pow(hb, 1.5) - std::pow(hb - z, 1.5)));
+        }
+        p.curves.push_back(b);
+      }
     }
     p.legend = q == 0;
+    f.panels.push_back(p);
+  }
+  // The paper's inset of Fig. 5 (b): T over its maximum near the base, whose height does not
+  // depend on H.
+  if (std::find(o.columns.begin(), o.columns.end(), "T") != o.columns.end()) {
+    Panel p = profile_panel("T", o.z_over_h ? "z / H" : quantity_title("z"));
+    p.y_title = "T / T_max (T_max: the maximum near the base)";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (!runs[k].profiles) continue;
+      Curve c = column_curve(*runs[k].profiles, "z", "T", curve_colour(k), false);
+      const double h = run_height(runs[k]);
+      double tmax = 0;  // the maximum in the lower half: the surface's rise is not the base's peak
+      for (std::size_t i = 0; i < c.x.size(); ++i)
+        if ((!std::isfinite(h) || c.x[i] < 0.5 * h) && std::isfinite(c.y[i])) tmax = std::max(tmax, c.y[i]);
+      for (double& t : c.y) t = tmax > 0 ? t / tmax : NAN;
+      if (o.z_over_h)
+        for (double& z : c.x) z = std::isfinite(h) ? z / h : NAN;
+      p.curves.push_back(c);
+    }
     f.panels.push_back(p);
   }
   return f;

@@ -171,9 +171,24 @@ TEST(RenderPlots, DepthAveragesAndSweepFigures) {
   EXPECT_GT(pixels_near(pi, curve_colour(0), 10), 100u);
 
   const Figure ov = profile_overlay_figure(runs, {"μ = 0.3", "μ = 0.5", "μ = 0.8"});
-  ASSERT_EQ(ov.panels.size(), 5u);
-  EXPECT_EQ(ov.panels[1].curves.size(), 3u);
-  EXPECT_EQ(ov.panels[1].curves[2].label, "μ = 0.8");
+  ASSERT_EQ(ov.panels.size(), 6u);  // φ, V_x, T, Z_c, χ and the paper's T / T_max inset
+  // V_x: each run's symbols followed by its Bagnold line A [H^1.5 - (H - z)^1.5].
+  ASSERT_EQ(ov.panels[1].curves.size(), 6u);
+  EXPECT_EQ(ov.panels[1].curves[4].label, "μ = 0.8");
+  EXPECT_TRUE(ov.panels[1].curves[0].points && !ov.panels[1].curves[0].line);
+  const Curve& fit = ov.panels[1].curves[1];
+  const double A = summary_number(runs[0].summary, "bagnold.A");
+  ASSERT_FALSE(fit.x.empty());
+  const double hb = fit.x.back();
+  EXPECT_NEAR(fit.y.back(), A * std::pow(hb, 1.5), 1e-9 * std::max(1.0, fit.y.back()));
+  EXPECT_EQ(fit.y.front(), 0.0);
+  // T / T_max: each run's profile over its maximum in the lower half, so it peaks at 1 there.
+  ASSERT_EQ(ov.panels[5].curves.size(), 3u);
+  for (const Curve& c : ov.panels[5].curves) {
+    double m = 0;
+    for (double y : c.y) if (std::isfinite(y)) m = std::max(m, y);
+    EXPECT_GE(m, 1.0 - 1e-12);
+  }
   const RgbImage oi = render_figure(ov);
   for (int k = 0; k < 3; ++k) EXPECT_GT(pixels_near(oi, curve_colour(k), 10), 500u) << "run " << k;
 }
