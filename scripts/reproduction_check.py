@@ -138,10 +138,14 @@ if hs:
     m = sum(pb) / len(pb)
     state("3b", "H does not alter the bulk φ", "φ_bulk = " + ", ".join(fmt(v, 4) for v in pb) +
           f" (spread {fmt(100 * (max(pb) - min(pb)) / m, 2)} %)", (max(pb) - min(pb)) / m < 0.01)
-    tz = [num(r["T_max_z"]) for r in hs]
-    tze = [num(r["T_max_z_err"]) for r in hs]
-    state("5b", "position of the T maximum independent of H", "z(T_max) = " +
-          ", ".join(f"{fmt(v)}±{fmt(e, 2)}" for v, e in zip(tz, tze)) + " d", max(tz) - min(tz) < 2.0)
+    def base_peak(r):  # z of the T maximum within 10 d of the base (not the surface rise)
+        pr, hm = profs[r["point"]], num(r["H_measured"])
+        pts = [(t, z) for z, t in zip(pr["z"], pr["T"]) if z < min(0.5 * hm, 10.0) and not math.isnan(t)]
+        return max(pts)[1] if pts else math.nan
+    tz = [base_peak(r) for r in hs]
+    state("5b", "position of the T maximum near the base independent of H", "z of the maximum of T within 10 d of the base = " +
+          ", ".join(fmt(v) for v in tz) + " d (summary's T_max_z: " + ", ".join(fmt(num(r["T_max_z"])) for r in hs) + ")",
+          max(tz) - min(tz) < 2.0)
     T = [num(r["averages.T"]) for r in hs]
     state("5b", "T increases with H", "⟨T⟩ = " + ", ".join(fmt(v) for v in T), monotone(T, 1))
     z10 = [at(profs[r["point"]], "Zc", 8, 12) for r in hs]
