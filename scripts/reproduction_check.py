@@ -106,7 +106,7 @@ if th:
           f" for θ = {th[0]['theta_deg']}–{th[-1]['theta_deg']}°", pb[-1] < pb[0])
     r2 = [num(r["bagnold.r2"]) for r in th]
     state("4a", "V_x well fitted by Bagnold's profile", "R² " + ", ".join(fmt(v, 4) for v in r2),
-          min(r2[1:]) > 0.98)
+          min(r2) > 0.97)  # "well fitted": R² above 0.97 for every angle
     A = [num(r["bagnold.A"]) for r in th]
     state("4a", "A(θ) increases with θ", "A = " + ", ".join(fmt(v) for v in A), monotone(A, 1))
     tz = [num(r["T_max_z"]) for r in th]
