@@ -47,9 +47,13 @@ Figure phase_diagram_figure(const nlohmann::json& fig, const std::vector<RunData
   p.x_title = "θ (deg)";
   p.y_title = "H / d";
   p.legend = true;
-  Curve flowing, arrested, stop;
+  Curve flowing, arrested, undecided, stop;
   flowing.label = "steady / flowing";
   arrested.label = "no sustained flow";
+  undecided.label = "undecided (run too short to tell)";
+  undecided.colour = curve_colour(7);
+  undecided.line = false;
+  undecided.points = true;
   stop.label = "θ_stop(H)";
   flowing.colour = curve_colour(0);
   arrested.colour = curve_colour(1);
@@ -59,7 +63,7 @@ Figure phase_diagram_figure(const nlohmann::json& fig, const std::vector<RunData
   for (const auto& r : runs) {
     const double th = summary_number(r.summary, "theta_deg"), h = summary_number(r.summary, "H_nominal");
     const std::string f = flow_state(r.summary);
-    Curve& c = f == "arrested" ? arrested : flowing;
+    Curve& c = f == "arrested" ? arrested : f == "undecided" ? undecided : flowing;
     if (f.empty() || !std::isfinite(th) || !std::isfinite(h)) continue;
     c.x.push_back(th);
     c.y.push_back(h);
@@ -68,7 +72,7 @@ Figure phase_diagram_figure(const nlohmann::json& fig, const std::vector<RunData
     stop.x.push_back(cell_number(ts, i, "theta_stop"));
     stop.y.push_back(cell_number(ts, i, "H"));
   }
-  p.curves = {flowing, arrested, stop};
+  p.curves = {flowing, arrested, undecided, stop};
   Figure f;
   f.title = fig.value("title", "");
   f.panels = {p};
