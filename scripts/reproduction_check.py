@@ -83,7 +83,9 @@ if pd:
     both = sum(1 for h, v in flows.items() if {"arrested"} & {f for _, f in v} and {f for _, f in v} - {"arrested"})
     state("2", "below θ_stop(H) no sustained flow, above it steady flow",
           f"{both} of {len(flows)} heights have both arrested and flowing points; θ_stop: " +
-          ", ".join(f"H {fmt(h)}: {fmt(t)}°" for h, t in ts), both >= len(flows) - 1 if flows else None)
+          ", ".join(f"H {fmt(h)}: {fmt(t)}°" for h, t in ts) + f"; {sum(1 for r in pd if r.get('flow') == 'undecided')} of {len(pd)} runs undecided",
+          "undecided: most runs too short for the classifier" if sum(1 for r in pd if r.get("flow") == "undecided") > len(pd) / 2
+          else (both >= len(flows) - 1 if flows else None))
     if len(ts) >= 3:
         th = [t for _, t in sorted(ts)]
         state("2", "θ_stop decreases as H grows (the boundary's shape)", "θ_stop from " + fmt(th[0]) + "° to " +
