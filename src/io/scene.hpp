@@ -52,5 +52,7 @@ class Scene {
 
 // Levenshtein-nearest schema key, for "did you mean" messages ("" if nothing is close).
 std::string nearest_key(const std::string& path);
+// Levenshtein distance: the "did you mean" of scene, sweep and demo keys.
+std::size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace chute
