@@ -122,11 +122,15 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const int T = opt_.threads;
   const double half_skin = 0.5 * nb_.options().skin;
   const double lim2 = half_skin * half_skin;
-  if (static_cast<int>(slots_.size()) < T) slots_.resize(T);
+  // Two slots per thread, by step parity: a thread may write the next step's results while
+  // another still reads this step's.
+  if (static_cast<int>(slots_.size()) < 2 * T) slots_.resize(2 * T);
+  auto slot = [&](int t, std::int64_t step) -> StepSlot& { return slots_[2 * t + (step & 1)]; };
 
   // Grains [b, e): 0 = first half kick + drift, 1 = second + first half kick + drift,
-  // 2 = second half kick only; `sum` first gathers the thread buffers (several threads).
-  auto update = [&](std::size_t b, std::size_t e, int mode, bool sum, StepSlot& sl) {
+  // 2 = second half kick only; `halo`: first add the threads' halo forces (several threads);
+  // `first`: the thread's first range of this step (else its results add to the slot's).
+  auto update = [&](std::size_t b, std::size_t e, int mode, bool halo, StepSlot& sl, bool first) {
     Vec3* X = g_.x.data();
     Vec3* V = g_.v.data();
     Vec3* W = g_.w.data();
@@ -137,14 +141,14 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     const double* II = g_.inv_I.data();
     const std::uint8_t* FIX = g_.fixed.data();
     double gw = 0.0, vmax2 = 0.0;
-    // With one thread the kernel adds contacts straight into g.f / g.t: once a drift has used
-    // the forces, they are reset here to gravity and zero (the kernel then skips that pass).
-    // After a lone second half kick (mode 2) they stay: a call ends there, and set_gravity,
-    // snapshots and checkpoints read them.
-    const bool reset = T == 1 && mode != 2;
+    // The kernel adds contacts straight into g.f / g.t: once a drift has used the forces,
+    // they are reset here to gravity and zero (the kernel then skips that pass). After a lone
+    // second half kick (mode 2) they stay: a call ends there, and set_gravity, snapshots and
+    // checkpoints read them.
+    const bool reset = mode != 2;
+    if (halo) force_halo_add(g_, T, buf_, b, e);
     const Vec3 g = grav_;
     for (std::size_t i = b; i < e; ++i) {
-      if (sum) force_sum(g_, grav_, T, buf_, i);
       if (FIX[i]) {
         if (reset) F[i] = TQ[i] = Vec3::Zero();
         continue;
@@ -166,8 +170,17 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       gw += M[i] * grav_.dot(dx);
       vmax2 = std::max(vmax2, V[i].squaredNorm());
     }
-    sl.gw = gw;
-    sl.vmax2 = vmax2;
+    sl.gw = first ? gw : sl.gw + gw;
+    sl.vmax2 = first ? vmax2 : std::max(sl.vmax2, vmax2);
+  };
+  // A thread's grains in the order the step loop updates them: first those no other thread's
+  // pairs reach (right after its own evaluation, no waiting), then, once all have met, those
+  // in a lower thread's halo. The same order everywhere keeps the sums independent of where a
+  // call begins or ends.
+  auto update_own = [&](int t, int mode, StepSlot& sl, bool halo, int part) {
+    const ThreadScratch& S = buf_.th[t];
+    if (part != 1) update(S.shared, S.end, mode, false, sl, true);
+    if (part != 0) update(S.begin, S.shared, mode, halo, sl, false);
   };
   auto moved = [&](std::size_t b, std::size_t e) {
     const Vec3* x0 = nb_.x_at_build().data();
@@ -183,39 +196,44 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   // exact test would make (the decision then equals the exact test, whatever the bound's
   // history: after a restart, or with steps split into calls differently).
   const double bound_limit = half_skin * (1.0 - kBoundMargin);
-  auto after_drift = [&](double& bound) {
+  auto after_drift = [&](double& bound, std::int64_t step) {
     double vmax2 = 0.0;
-    for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, slots_[t].vmax2);
+    for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, slot(t, step).vmax2);
     bound += std::sqrt(vmax2) * dt;
     return bound > bound_limit;
   };
-  auto add_gravity_work = [&] {
-    for (int t = 0; t < T; ++t) tally_.gravity_work += slots_[t].gw;
+  auto add_gravity_work = [&](std::int64_t step) {
+    for (int t = 0; t < T; ++t) tally_.gravity_work += slot(t, step).gw;
   };
+  // The split among threads, from the list and the positions it was built at.
+  auto prepare = [&] { force_prepare(g_, list_, box_, T, buf_, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
   auto whole = [&](int mode) {  // one update of every grain, with the rebuild decision
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      update(n * t / T, n * (t + 1) / T, mode, false, slots_[t]);
-      slots_[t].moved = mode != 2 && moved(n * t / T, n * (t + 1) / T);
+      StepSlot& sl = slot(t, 0);
+      update_own(t, mode, sl, false, 2);
+      sl.moved = mode != 2 && moved(buf_.th[t].begin, buf_.th[t].end);
     }
     if (mode == 2) return false;
-    add_gravity_work();
+    add_gravity_work(0);
     bool any = false;
-    for (int t = 0; t < T; ++t) any |= slots_[t].moved != 0;
-    return after_drift(drift_bound_) && any;
+    for (int t = 0; t < T; ++t) any |= slot(t, 0).moved != 0;
+    return after_drift(drift_bound_, 0) && any;
   };
 
+  prepare();
   bool rebuild = whole(0);
   std::int64_t s = 0;
   while (s < nsteps) {
     if (rebuild) {
       nb_.build(g_, box_, list_);
       drift_bound_ = 0.0;
+      prepare();
     }
-    force_prepare(g_, list_, T, buf_);
     if (record_last && s == nsteps - 1) {  // a record step: plain evaluation with records
-      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_, &records_);
+      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_, &records_,
+                              /*prepare=*/false);
       ++step_;
       time_ += dt;
       ++s;
@@ -226,37 +244,51 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     std::int64_t s_end = s;
     bool rebuild_end = false;
     double bound_end = drift_bound_;
+    if (n_flags_ < T) {
+      halo_flags_ = std::make_unique<StepFlag[]>(T);
+      n_flags_ = T;
+    }
+    for (int t = 0; t < T; ++t) halo_flags_[t].step.store(s, std::memory_order_relaxed);
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      const std::size_t b = n * t / T, e = n * (t + 1) / T;
       std::int64_t sl = s;
       double bound = drift_bound_;
       for (;;) {
-        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t, /*preset=*/true);
+        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t, /*preset=*/true,
+                                     [&] { halo_flags_[t].publish(sl + 1); });
+        ++sl;
+        const int mode = sl < nsteps ? 1 : 2;
+        StepSlot& mine = slot(t, sl);
+        mine.tally = buf_.th[t].tally;
+        update_own(t, mode, mine, false, 0);  // the grains only this thread's pairs reach
+        // The grains in a lower thread's halo, once that thread has written it (and reads
+        // them no more this step).
+        for (int u = 0; u < t; ++u)
+          if (buf_.th[u].hi > buf_.th[t].begin) halo_flags_[u].wait_for(sl);
+        update_own(t, mode, mine, T > 1, 1);
         if (T > 1) {
 #pragma omp barrier
         }
         if (t == 0) {
-          force_tallies(T, buf_, tally_);
+          for (int u = 0; u < T; ++u) {
+            const KernelTally& k = slot(u, sl).tally;
+            tally_.diss_normal += k.diss_normal;
+            tally_.diss_tangential += k.diss_tangential;
+            tally_.diss_sliding += k.diss_sliding;
+          }
           ++step_;
           time_ += dt;
         }
-        ++sl;
-        const int mode = sl < nsteps ? 1 : 2;
-        update(b, e, mode, T > 1, slots_[t]);
-        if (T > 1) {
-#pragma omp barrier
-        }
         bool again = false;
         if (mode == 1) {
-          if (t == 0) add_gravity_work();
-          if (after_drift(bound)) {
-            slots_[t].moved = moved(b, e);
+          if (t == 0) add_gravity_work(sl);
+          if (after_drift(bound, sl)) {
+            mine.moved = moved(buf_.th[t].begin, buf_.th[t].end);
             if (T > 1) {
 #pragma omp barrier
             }
-            for (int k = 0; k < T; ++k) again |= slots_[k].moved != 0;
+            for (int k = 0; k < T; ++k) again |= slot(k, sl).moved != 0;
           }
         }
         if (mode == 2 || again || sl >= stop_at) {

@@ -2,6 +2,7 @@
 // The engine: grains, pair list, contact law and the velocity-Verlet step loop. It knows
 // nothing of scenes, chutes or output; drivers advance it and observers read its snapshot.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "engine/model_params.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/snapshot.hpp"
+#include "engine/thread_sync.hpp"
 
 namespace chute {
 
@@ -86,11 +88,14 @@ class Engine {
   double theta_ = 0.0;
   double z_base_ = 0.0;
   double drift_bound_ = 0.0;  // bound on any grain's displacement since the last build
-  struct alignas(64) StepSlot {  // one thread's results of a grain pass
+  struct alignas(64) StepSlot {  // one thread's results of a step
     double gw = 0, vmax2 = 0;
     int moved = 0;
+    KernelTally tally;
   };
   std::vector<StepSlot> slots_;
+  std::unique_ptr<StepFlag[]> halo_flags_;  // per thread: the last step whose halo is written
+  int n_flags_ = 0;
   double time_ = 0.0;
   std::int64_t step_ = 0;
 };
