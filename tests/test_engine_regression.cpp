@@ -147,7 +147,8 @@ struct Variant {
   DampingKind damping;
   double mu;
   int threads;
-  int chunks;  // of 250 steps (fewer with 2 threads: each step synchronises the threads)
+  int chunks;         // of 250 steps (fewer with several threads: each step synchronises them)
+  bool sort = true;   // unsorted: every thread's pairs reach far into the others' grains
 };
 
 }  // namespace
@@ -163,7 +164,9 @@ TEST_P(EngineVsReference, SameTrajectoryToRoundOff) {
   const Vec3 grav(std::sin(0.4), 0.0, -std::cos(0.4));
   Grains g = pile(7);
   Reference ref(g, box, m, grav);
-  Engine e(std::move(g), box, m, tu::options(v.threads, 0.15));
+  EngineOptions opt = tu::options(v.threads, 0.15);
+  opt.neighbor.sort = v.sort;
+  Engine e(std::move(g), box, m, opt);
   e.set_gravity(grav);
   // Settings the reference does not have: re-sorting, rebuild skipping; they must not matter.
   std::size_t most = 0;
@@ -201,6 +204,8 @@ INSTANTIATE_TEST_SUITE_P(Laws, EngineVsReference,
                                            Variant{DampingKind::Restitution, 0.5, 2, 2},
                                            Variant{DampingKind::PerMass, 0.5, 1, 6},
                                            Variant{DampingKind::PerMass, 0.3, 2, 2},
+                                           Variant{DampingKind::Restitution, 0.5, 3, 2},
+                                           Variant{DampingKind::PerMass, 0.5, 2, 2, false},
                                            Variant{DampingKind::Restitution, 0.0, 1, 6},
                                            Variant{DampingKind::None, 0.2, 1, 6}));
 
@@ -217,4 +222,32 @@ TEST(EngineRegression, StoredKineticEnergyOfAShortRun) {
   // reference above); round-off across compilers and SIMD widths stays far below 1e-8.
   const double stored = 454.44970024815302;
   EXPECT_NEAR(kinetic_energy(e.grains()), stored, 1e-8 * stored);
+}
+
+// With several threads the forces of a grain are summed in an order fixed by the split of the
+// grains among threads, which the engine takes from the list alone: a run gives the same bits
+// however its steps are split into calls, and again when repeated.
+TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
+  const Box box{6.0, 6.0};
+  ModelParams m = tu::model(2e4, 0.7, 0.5);
+  m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
+  for (int threads : {2, 3}) {
+    Engine a(pile(5), box, m, tu::options(threads, 0.15)), b(pile(5), box, m, tu::options(threads, 0.15)),
+        c(pile(5), box, m, tu::options(threads, 0.15));
+    for (Engine* e : {&a, &b, &c}) e->set_theta(26.0);
+    a.advance(700);
+    for (int k : {1, 99, 250, 350}) b.advance(k);
+    c.advance(700);
+    ASSERT_GT(a.neighbor_builds(), 2) << "the runs must cross rebuilds";
+    for (std::size_t i = 0; i < a.grains().size(); ++i) {
+      ASSERT_EQ(a.grains().id[i], b.grains().id[i]);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(a.grains().x[i][k], b.grains().x[i][k]) << threads << " threads, grain " << i;
+        ASSERT_EQ(a.grains().v[i][k], b.grains().v[i][k]) << threads << " threads, grain " << i;
+        ASSERT_EQ(a.grains().x[i][k], c.grains().x[i][k]) << threads << " threads, grain " << i;
+      }
+    }
+    EXPECT_EQ(a.energy().diss_normal, b.energy().diss_normal);
+    EXPECT_EQ(a.energy().gravity_work, b.energy().gravity_work);
+  }
 }

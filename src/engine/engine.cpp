@@ -109,7 +109,10 @@ void Engine::evaluate_setup() {
 // (m g · Δx over the drift) and the fastest speed. Grains move at most that speed times dt per
 // step, so the exact rebuild test (some grain moved more than skin/2 since the last build) is
 // only needed once the sum of those bounds exceeds skin/2. Steps between two rebuilds run in
-// one parallel region with two barriers per step; results do not depend on how steps are
+// one parallel region. Per step, each thread evaluates its pairs (those reaching into the next
+// thread's grains first, then it hands that halo over), moves the grains no other thread's
+// pairs reach, waits for the lower thread's halo, moves the rest, and meets the others at one
+// barrier (plus one when the exact rebuild test runs). Results do not depend on how steps are
 // split into calls.
 // Relative margin below skin/2 at which the displacement bound asks for the exact rebuild
 // test: far above the rounding of either sum (~1e-10 relative over 1e5 steps).
@@ -249,6 +252,8 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       n_flags_ = T;
     }
     for (int t = 0; t < T; ++t) halo_flags_[t].step.store(s, std::memory_order_relaxed);
+    StepBarrier& barrier = *step_barrier_;
+    barrier.reset(T);
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
@@ -267,9 +272,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
         for (int u = 0; u < t; ++u)
           if (buf_.th[u].hi > buf_.th[t].begin) halo_flags_[u].wait_for(sl);
         update_own(t, mode, mine, T > 1, 1);
-        if (T > 1) {
-#pragma omp barrier
-        }
+        barrier.wait();
         if (t == 0) {
           for (int u = 0; u < T; ++u) {
             const KernelTally& k = slot(u, sl).tally;
@@ -285,9 +288,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
           if (t == 0) add_gravity_work(sl);
           if (after_drift(bound, sl)) {
             mine.moved = moved(buf_.th[t].begin, buf_.th[t].end);
-            if (T > 1) {
-#pragma omp barrier
-            }
+            barrier.wait();
             for (int k = 0; k < T; ++k) again |= slot(k, sl).moved != 0;
           }
         }

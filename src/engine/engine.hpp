@@ -96,6 +96,7 @@ class Engine {
   std::vector<StepSlot> slots_;
   std::unique_ptr<StepFlag[]> halo_flags_;  // per thread: the last step whose halo is written
   int n_flags_ = 0;
+  std::unique_ptr<StepBarrier> step_barrier_ = std::make_unique<StepBarrier>();
   double time_ = 0.0;
   std::int64_t step_ = 0;
 };

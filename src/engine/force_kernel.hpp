@@ -71,37 +71,33 @@ struct SplitWeights {
 
 namespace detail {
 
-// Splits the grains among threads into contiguous ranges of about equal estimated cost: their
-// update, their listed pairs and those of their pairs that touch at the positions `xr`. With
-// the positions of the last build, the split depends on the list alone: the same however the
-// steps are split into calls, and after a restart.
-inline void split_by_cost(const Grains& g, const PairList& list, const Vec3* xr, double lx, double ly, int threads,
-                          ForceBuffers& buf) {
-  const std::size_t n = g.size();
-  if (threads == 1) {
-    buf.th[0].begin = 0;
-    buf.th[0].end = n;
-    return;
+// Estimated cost of grain i's share of a step: its update, its listed pairs and those of its
+// pairs that touch at the positions `xr`.
+inline std::int64_t grain_cost(const Grains& g, const PairList& list, const Vec3* xr, double lx, double ly,
+                               std::size_t i) {
+  std::int64_t touching = 0;
+  for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
+    const std::int32_t j = list.j[p];
+    const Vec3 d = xr[i] - xr[j] - Vec3(list.sx[p] * lx, list.sy[p] * ly, 0.0);
+    const double rs = g.r[i] + g.r[j];
+    touching += d.squaredNorm() < rs * rs;
   }
-  buf.cost.resize(n + 1);
+  return (g.fixed[i] ? SplitWeights::frozen : SplitWeights::flowing) +
+         SplitWeights::pair * (list.start[i + 1] - list.start[i]) + SplitWeights::touching * touching;
+}
+
+// Splits grains [0, n) into `threads` contiguous ranges of about equal cost, given each grain's
+// cost in cost[1..n]; leaves the prefix sums in cost.
+inline void split_by_cost(std::size_t n, int threads, ForceBuffers& buf) {
   buf.cost[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t touching = 0;
-    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
-      const std::int32_t j = list.j[p];
-      const Vec3 d = xr[i] - xr[j] - Vec3(list.sx[p] * lx, list.sy[p] * ly, 0.0);
-      const double rs = g.r[i] + g.r[j];
-      touching += d.squaredNorm() < rs * rs;
-    }
-    buf.cost[i + 1] = buf.cost[i] + (g.fixed[i] ? SplitWeights::frozen : SplitWeights::flowing) +
-                      SplitWeights::pair * (list.start[i + 1] - list.start[i]) + SplitWeights::touching * touching;
-  }
+  for (std::size_t i = 0; i < n; ++i) buf.cost[i + 1] += buf.cost[i];
   std::size_t prev = 0;
   for (int t = 0; t < threads; ++t) {
     std::size_t e = n;
     if (t + 1 < threads) {
       const std::int64_t target = buf.cost[n] * (t + 1) / threads;
-      e = static_cast<std::size_t>(std::lower_bound(buf.cost.begin(), buf.cost.end(), target) - buf.cost.begin());
+      e = static_cast<std::size_t>(std::lower_bound(buf.cost.begin(), buf.cost.begin() + n + 1, target) -
+                                   buf.cost.begin());
       e = std::max(prev, std::min(e, n));
     }
     buf.th[t].begin = prev;
@@ -363,15 +359,28 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
 
 // Sizes the per-thread buffers, splits the grains among threads (estimating which pairs touch
 // from the positions `xr`, g.x when null), lists each pair's grain i and finds how far each
-// thread's pairs reach (its halo), once per list rather than at every step.
+// thread's pairs reach (its halo), once per list rather than at every step. The step loop
+// passes the positions of the last build, so that its split depends on the list alone: the
+// same however the steps are split into calls, and after a restart.
 inline void force_prepare(const Grains& g, const PairList& list, const Box& box, int threads, ForceBuffers& buf,
                           const Vec3* xr = nullptr) {
   const std::size_t n = g.size();
   if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
-  detail::split_by_cost(g, list, xr ? xr : g.x.data(), box.lx, box.ly, threads, buf);
   buf.row.resize(list.size());
-  for (std::size_t i = 0; i < n; ++i)
+  buf.cost.resize(n + 1);
+  const Vec3* x = xr ? xr : g.x.data();
+  // (The split's costs: the same whatever the thread that computes them.)
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     for (auto p = list.start[i]; p < list.start[i + 1]; ++p) buf.row[p] = static_cast<std::int32_t>(i);
+    if (threads > 1) buf.cost[i + 1] = detail::grain_cost(g, list, x, box.lx, box.ly, i);
+  }
+  if (threads > 1) {
+    detail::split_by_cost(n, threads, buf);
+  } else {
+    buf.th[0].begin = 0;
+    buf.th[0].end = n;
+  }
   std::size_t reach = 0;  // the highest halo end of the threads below
   for (int t = 0; t < threads; ++t) {
     ThreadScratch& S = buf.th[t];

@@ -1,7 +1,9 @@
 #include "engine/pair_list.hpp"
+#include "engine/touch_test.hpp"  // (CHUTE_TOUCH_AVX512: the AVX-512 subset the packed loops use)
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -131,7 +133,7 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
     std::size_t m = 0;
     auto scan = [&](std::size_t i, std::int32_t q, std::int32_t qe, int sx, int sy) {
       if (q >= qe) return;
-      if (B.j.size() < m + static_cast<std::size_t>(qe - q)) {
+      if (B.j.size() < m + static_cast<std::size_t>(qe - q) + 8) {  // (+8: whole-vector stores)
         const std::size_t want = std::max<std::size_t>(2 * B.j.size(), m + (qe - q) + 1024);
         B.j.resize(want);
         B.sx.resize(want);
@@ -140,6 +142,34 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
       const double ox = X[i].x() - sx * box.lx, oy = X[i].y() - sy * box.ly, oz = X[i].z();
       const double ri = R[i] + opt_.skin;
       const bool fi = FIX[i];
+#if defined(CHUTE_TOUCH_AVX512)
+      if (sorted) {  // candidates q.. are contiguous: eight at a time, the last ones masked
+        const __m512d vx = _mm512_set1_pd(ox), vy = _mm512_set1_pd(oy), vz = _mm512_set1_pd(oz),
+                      vr = _mm512_set1_pd(ri), zero = _mm512_setzero_pd();
+        const __m256i stride = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        for (; q < qe; q += 8) {
+          const __mmask8 lm = static_cast<__mmask8>(0xFFu >> (8 - std::min<std::int32_t>(8, qe - q)));
+          const double* xq = X[q].data();
+          const __m512d dx = _mm512_sub_pd(vx, _mm512_mask_i32gather_pd(zero, lm, stride, xq, 8));
+          const __m512d dy = _mm512_sub_pd(vy, _mm512_mask_i32gather_pd(zero, lm, stride, xq + 1, 8));
+          const __m512d dz = _mm512_sub_pd(vz, _mm512_mask_i32gather_pd(zero, lm, stride, xq + 2, 8));
+          const __m512d rc = _mm512_add_pd(vr, _mm512_maskz_loadu_pd(lm, R + q));
+          const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+          unsigned ok = _mm512_mask_cmp_pd_mask(lm, d2, _mm512_mul_pd(rc, rc), _CMP_LT_OQ);
+          if (fi) {  // two frozen grains never interact
+            const __m128i f = _mm_maskz_loadu_epi8(lm, FIX + q);
+            ok &= ~static_cast<unsigned>(_mm_test_epi8_mask(f, f));
+          }
+          const __m256i qv = _mm256_add_epi32(_mm256_set1_epi32(q), lane);
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(B.j.data() + m),
+                              _mm256_maskz_compress_epi32(static_cast<__mmask8>(ok), qv));
+          std::memset(B.sx.data() + m, static_cast<std::int8_t>(sx), 8);
+          std::memset(B.sy.data() + m, static_cast<std::int8_t>(sy), 8);
+          m += static_cast<std::size_t>(__builtin_popcount(ok));
+        }
+        return;
+      }
+#endif
       for (; q < qe; ++q) {
         const std::int32_t jj = sorted ? q : ORD[q];
         const double dx = ox - X[jj].x(), dy = oy - X[jj].y(), dz = oz - X[jj].z();
@@ -167,6 +197,16 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
           const std::size_t row = (static_cast<std::size_t>(z) * ncy + y) * ncx;
           if (sorted && row < own_row) continue;  // the whole row holds lower indices
           const bool own = row == own_row;
+          if (sorted) {
+            // Cells x - 1, x, x + 1 of a row are contiguous: one scan, those wrapped across
+            // the periodic boundary apart, in the same order x - 1, x, x + 1 as below. In i's
+            // own row, x - 1 and a wrapped x + 1 hold lower indices only.
+            if (cx == 0) scan(i, CS[row + ncx - 1], CS[row + ncx], -1, sy);
+            const int c0 = cx > 0 ? cx - 1 : cx, c1 = cx + 1 < ncx ? cx + 1 : cx;
+            scan(i, own ? static_cast<std::int32_t>(i) + 1 : CS[row + c0], CS[row + c1 + 1], 0, sy);
+            if (cx + 1 == ncx && !own) scan(i, CS[row], CS[row + 1], 1, sy);
+            continue;
+          }
           // x - 1 (wrapped to the end of the row when cx = 0)
           if (cx > 0) {
             if (!(sorted && own)) scan(i, CS[row + cx - 1], CS[row + cx], 0, sy);
