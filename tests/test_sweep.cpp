@@ -202,10 +202,11 @@ name = "init"
 TEST(SweepRun, AnInterruptedSweepStopsItsRunsAndSaysSo) {
   Tmp t;
   write(t.dir / "tiny.toml", kTinyScene);
-  // Long enough (~10 s a run) to be interrupted while running.
+  // Far too long to finish (300 tau took ~10 s a run before the engine got faster; at
+  // 30,000 tau no run ends before the interrupt).
   std::string sw = tiny_sweep(std::string("[set]\n\"base.cache_dir\" = \"") + (t.dir / "cache").string() + "\"\n" +
                               "[[vary]]\nkey = \"contact.mu\"\nvalues = [0.3, 0.5]\n");
-  sw.replace(sw.find("relax_duration = 1.0"), 20, "relax_duration = 300.0");
+  sw.replace(sw.find("relax_duration = 1.0"), 20, "relax_duration = 30000.0");
   write(t.dir / "sweep.toml", sw);
   const std::string out = (t.dir / "out").string(), log = (t.dir / "log.txt").string();
   const pid_t pid = ::fork();
