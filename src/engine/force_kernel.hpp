@@ -66,7 +66,7 @@ struct ForceBuffers {
 // the bench workloads (docs/performance.md); only the split uses them, so they change speed,
 // never results beyond round-off.
 struct SplitWeights {
-  static constexpr std::int64_t pair = 2, touching = 16, flowing = 6, frozen = 1;
+  static constexpr std::int64_t pair = 2, touching = 12, flowing = 4, frozen = 1;
 };
 
 namespace detail {

@@ -100,7 +100,8 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   inv_.resize(n);
   const bool sorted = opt_.sort;
   if (sorted) {
-    g.permute(order_);
+    g.permute(order_, std::max(1, opt_.threads));
+#pragma omp parallel for num_threads(std::max(1, opt_.threads)) schedule(static)
     for (std::size_t k = 0; k < n; ++k) {
       perm_[k] = order_[k];
       inv_[order_[k]] = static_cast<std::int32_t>(k);
