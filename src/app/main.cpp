@@ -1,4 +1,5 @@
 // chutelab: the command line. Subcommands live in their drivers' files (see commands.hpp).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,10 @@ void passive_omp_wait_for_classroom_commands(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   passive_omp_wait_for_classroom_commands(argc, argv);
+  // Arrays of 256 KiB and more (grains, pair lists, history) in their own mappings, returned
+  // to the system when freed: glibc's default raises this threshold after the first such free,
+  // and the heap then keeps every outgrown copy of a growing pair list resident.
+  ::mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   CLI::App app{"ChuteLab: DEM simulations of dense granular flows down a bumpy incline"};
   app.set_version_flag("--version", std::string("chutelab ") + CHUTELAB_VERSION);
   app.require_subcommand(1);
