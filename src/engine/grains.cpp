@@ -34,33 +34,17 @@ void apply_perm(std::vector<T>& a, const std::vector<std::int32_t>& perm, std::v
 }
 }  // namespace
 
-void Grains::permute(const std::vector<std::int32_t>& perm, int threads) {
-  // Thirteen independent arrays, each reordered whole by one thread with its own scratch.
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    static thread_local std::vector<Vec3> tv;
-    static thread_local std::vector<double> td;
-    static thread_local std::vector<std::uint8_t> tb;
-    static thread_local std::vector<std::int32_t> ti;
-#pragma omp for schedule(dynamic, 1)
-    for (int a = 0; a < 13; ++a) {
-      switch (a) {
-        case 0: apply_perm(x, perm, tv); break;
-        case 1: apply_perm(v, perm, tv); break;
-        case 2: apply_perm(w, perm, tv); break;
-        case 3: apply_perm(f, perm, tv); break;
-        case 4: apply_perm(t, perm, tv); break;
-        case 5: apply_perm(r, perm, td); break;
-        case 6: apply_perm(m, perm, td); break;
-        case 7: apply_perm(inv_m, perm, td); break;
-        case 8: apply_perm(inv_I, perm, td); break;
-        case 9: apply_perm(fixed, perm, tb); break;
-        case 10: apply_perm(id, perm, ti); break;
-        case 11: apply_perm(image_x, perm, ti); break;
-        default: apply_perm(image_y, perm, ti); break;
-      }
-    }
-  }
+void Grains::permute(const std::vector<std::int32_t>& perm) {
+  static thread_local std::vector<Vec3> tv;
+  static thread_local std::vector<double> td;
+  static thread_local std::vector<std::uint8_t> tb;
+  static thread_local std::vector<std::int32_t> ti;
+  apply_perm(x, perm, tv); apply_perm(v, perm, tv); apply_perm(w, perm, tv);
+  apply_perm(f, perm, tv); apply_perm(t, perm, tv);
+  apply_perm(r, perm, td); apply_perm(m, perm, td);
+  apply_perm(inv_m, perm, td); apply_perm(inv_I, perm, td);
+  apply_perm(fixed, perm, tb);
+  apply_perm(id, perm, ti); apply_perm(image_x, perm, ti); apply_perm(image_y, perm, ti);
 }
 
 std::size_t Grains::count_fixed() const {

@@ -21,8 +21,8 @@ struct Grains {
   void resize(std::size_t n);
   // Append one grain with density rho (mass and inertia derived), returns its index.
   std::size_t add(const Vec3& pos, double radius, double rho, bool is_fixed);
-  // Reorder every array by perm (new index k holds old perm[k]), on up to `threads` threads.
-  void permute(const std::vector<std::int32_t>& perm, int threads = 1);
+  // Reorder every array by perm (new index k holds old perm[k]).
+  void permute(const std::vector<std::int32_t>& perm);
   std::size_t count_fixed() const;
 };
 

@@ -100,14 +100,16 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   inv_.resize(n);
   const bool sorted = opt_.sort;
   if (sorted) {
-    g.permute(order_, std::max(1, opt_.threads));
-#pragma omp parallel for num_threads(std::max(1, opt_.threads)) schedule(static)
+    // (Serial: a parallel region costs more to wake, under a passive wait policy, than these
+    // passes over the grains.)
+    g.permute(order_);
     for (std::size_t k = 0; k < n; ++k) {
       perm_[k] = order_[k];
       inv_[order_[k]] = static_cast<std::int32_t>(k);
       order_[k] = static_cast<std::int32_t>(k);
-      cell_of_[k] = static_cast<std::int32_t>(cell_index(g.x[k]));
     }
+    for (std::size_t c = 0; c < ncells; ++c)  // grains of cell c now sit in [CS[c], CS[c + 1])
+      std::fill(cell_of_.begin() + cell_start_[c], cell_of_.begin() + cell_start_[c + 1], static_cast<std::int32_t>(c));
   } else {
     for (std::size_t k = 0; k < n; ++k) perm_[k] = inv_[k] = static_cast<std::int32_t>(k);
   }
@@ -233,9 +235,9 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   list.j.resize(np);
   list.sx.resize(np);
   list.sy.resize(np);
-  list.touching.assign(np, 0);
-  list.sliding.assign(np, 0);
-  list.history.assign(np * hs, 0.0);
+  list.touching.resize(np);
+  list.sliding.resize(np);
+  list.history.resize(np * hs);
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
@@ -244,6 +246,10 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
     std::copy(B.j.begin(), B.j.begin() + B.count, list.j.begin() + at);
     std::copy(B.sx.begin(), B.sx.begin() + B.count, list.sx.begin() + at);
     std::copy(B.sy.begin(), B.sy.begin() + B.count, list.sy.begin() + at);
+    // No pair touches, no spring is stretched, until the old list hands over its history.
+    std::fill(list.touching.begin() + at, list.touching.begin() + at + B.count, 0);
+    std::fill(list.sliding.begin() + at, list.sliding.begin() + at + B.count, 0);
+    std::fill(list.history.begin() + at * hs, list.history.begin() + (at + B.count) * hs, 0.0);
   }
   // Pairs touching before the rebuild keep their history. The old list holds each pair under
   // its lower old index, oriented from that grain to the other; the new list under the lower
