@@ -232,12 +232,18 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   }
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
   const std::size_t np = list.start[n];
-  list.j.resize(np);
-  list.sx.resize(np);
-  list.sy.resize(np);
-  list.touching.resize(np);
-  list.sliding.resize(np);
-  list.history.resize(np * hs);
+  // (Grown by an eighth when too small, not doubled as resize would: the list's length moves
+  // by a few per cent between builds.)
+  auto grow = [](auto& v, std::size_t size) {
+    if (size > v.capacity()) v.reserve(size + size / 8);
+    v.resize(size);
+  };
+  grow(list.j, np);
+  grow(list.sx, np);
+  grow(list.sy, np);
+  grow(list.touching, np);
+  grow(list.sliding, np);
+  grow(list.history, np * hs);
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
