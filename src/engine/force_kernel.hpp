@@ -113,11 +113,12 @@ inline void split_by_cost(std::size_t n, int threads, ForceBuffers& buf) {
 // halo buffer for the grains above (then force_halo_add, after every thread is done). When
 // Update, advances the history and the touching/sliding flags in `list` and leaves this step's
 // dissipation in S.tally (otherwise, as at setup, springs are read as they are and nothing is
-// written back); when Record, fills S.records with the thread's touching contacts in pair
-// order. Call force_prepare first (once per list), and from inside a parallel region of
-// `threads` threads.
+// written back); when Record, fills S.records with the thread's touching contacts (the rows
+// reaching the halo first, each in pair order). Call force_prepare first (once per list), and
+// from inside a parallel region of `threads` threads.
 // `preset`: g.f / g.t of the thread's grains already hold gravity and zero (the step loop's
 // grain pass writes them once it has used the last forces), so the kernel need not clear them.
+// `halo_done()` is called once the halo buffer is written and no halo grain will be read again.
 struct NoSignal {
   void operator()() const {}
 };
@@ -125,7 +126,6 @@ struct NoSignal {
 template <class L, bool Record, bool Update, class Signal = NoSignal>
 void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
                   int threads, ForceBuffers& buf, int tid, bool preset = false, Signal&& halo_done = {}) {
-  (void)threads;
   constexpr int hs = L::history_size;
   const double lx = box.lx, ly = box.ly;
   const double dtl = Update ? dt : 0.0;  // setup: springs as they are (LAMMPS: no shear update)
