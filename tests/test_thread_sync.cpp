@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/thread_sync.hpp"
+#include "test_util.hpp"
 
 using namespace chute;
 
@@ -58,4 +59,28 @@ TEST(StepFlag, WaiterSeesWhatWasWrittenBeforeThePublishedStep) {
     }
   }
   EXPECT_EQ(wrong, 0);
+}
+
+// A team smaller than the engine's thread count would leave its hand-made waits hanging: the
+// engine refuses, with the reason, instead.
+TEST(EngineThreads, RefusesATeamSmallerThanAskedFor) {
+  const Box box{6.0, 6.0};
+  ModelParams m = tu::model(2e4, 0.7, 0.5);
+  m.dt = 1e-3;
+  Grains g = tu::random_gas(60, 6.0, 6.0, 3.0, 0.1, 3);
+  Engine e(std::move(g), box, m, tu::options(2, 0.2));
+  std::string what;
+  omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+#pragma omp single
+  {
+    try {
+      e.advance(5);
+    } catch (const std::exception& ex) {
+      what = ex.what();
+    }
+  }
+  EXPECT_NE(what.find("inside a parallel region"), std::string::npos) << what;
+  e.advance(5);  // outside any region it runs
+  EXPECT_EQ(e.step(), 5);
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "model/law.hpp"
 
@@ -123,6 +124,13 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
   const int T = opt_.threads;
+  // The step loop's threads wait for one another by hand: a team smaller than asked for (inside
+  // another parallel region, or under OMP_THREAD_LIMIT) would wait for ever.
+  const bool nested = omp_get_active_level() >= omp_get_max_active_levels();
+  if (T > 1 && (nested || omp_get_thread_limit() < T))
+    throw std::runtime_error("the engine needs a team of " + std::to_string(T) + " OpenMP threads, but " +
+                             (nested ? std::string("it was called inside a parallel region that allows no nested team")
+                                     : "OMP_THREAD_LIMIT is " + std::to_string(omp_get_thread_limit())));
   const double half_skin = 0.5 * nb_.options().skin;
   const double lim2 = half_skin * half_skin;
   // Two slots per thread, by step parity: a thread may write the next step's results while
