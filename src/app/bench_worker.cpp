@@ -14,6 +14,7 @@
 
 #include "app/bench_worker.hpp"
 #include "app/configure.hpp"
+#include "app/exit_codes.hpp"
 #include "app/observers.hpp"
 #include "app/runner.hpp"
 
@@ -131,12 +132,8 @@ int bench_worker(const WorkerArgs& a) {
       return 1;
     }
     return 0;
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app/configure.hpp"
+#include "app/exit_codes.hpp"
 #include "app/observers.hpp"
 #include "app/runner.hpp"
 #include "io/run_folder.hpp"
@@ -105,15 +106,8 @@ int probe_scene(const RunArgs& a, const ProbeOptions& o, nlohmann::json* summary
     write_text_atomic(dir + "/summary.json", sum.dump(2) + "\n");
     if (summary_out) *summary_out = sum;
     return outcome.interrupted ? 3 : 0;
-  } catch (const HealthError& e) {
-    std::fprintf(stderr, "error: run stopped by a health check: %s\n", e.what());
-    return 4;
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

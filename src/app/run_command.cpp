@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "app/configure.hpp"
+#include "app/exit_codes.hpp"
 #include "app/observers.hpp"
 #include "app/run_checkpoints.hpp"
 #include "app/runner.hpp"
@@ -138,18 +139,8 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
   RunStart rs;
   try {
     rs = a.resume ? start_resumed(a) : start_fresh(a);
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const RunFolderError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const ResumeError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
   const Scene& scene = rs.scene;
   const ChuteConfig& cfg = rs.cfg;
@@ -309,15 +300,8 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
     log("done in " + std::to_string(outcome.wall_s) + " s (" +
         std::to_string(outcome.particle_steps_per_s / 1e6) + " M particle-steps/s); results in " + dir);
     return 0;
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const CheckpointError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 
