@@ -12,29 +12,26 @@
 namespace chute {
 
 int report_failure(std::exception_ptr e) {
+  auto say = [](const char* prefix, const char* what, int code) {
+    std::fprintf(stderr, "error: %s%s\n", prefix, what);
+    return code;
+  };
   try {
     std::rethrow_exception(e);
   } catch (const HealthError& x) {
-    std::fprintf(stderr, "error: run stopped by a health check: %s\n", x.what());
-    return 4;
+    return say("run stopped by a health check: ", x.what(), 4);
   } catch (const SceneError& x) {
-    std::fprintf(stderr, "error: %s\n", x.what());
-    return 2;
+    return say("", x.what(), 2);
   } catch (const RunFolderError& x) {
-    std::fprintf(stderr, "error: %s\n", x.what());
-    return 2;
+    return say("", x.what(), 2);
   } catch (const ResumeError& x) {
-    std::fprintf(stderr, "error: %s\n", x.what());
-    return 2;
+    return say("", x.what(), 2);
   } catch (const CheckpointError& x) {
-    std::fprintf(stderr, "error: %s\n", x.what());
-    return 2;
+    return say("", x.what(), 2);
   } catch (const std::exception& x) {
-    std::fprintf(stderr, "error: %s\n", x.what());
-    return 1;
+    return say("", x.what(), 1);
   } catch (...) {
-    std::fprintf(stderr, "error: an unknown failure\n");
-    return 1;
+    return say("", "an unknown failure", 1);
   }
 }
 
