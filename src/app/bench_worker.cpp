@@ -62,13 +62,7 @@ int bench_worker(const WorkerArgs& a) {
     Scene scene = Scene::from_file(a.scene, sets);
     ChuteConfig cfg = chute_config(scene);
     InitialState init = prepare_initial_state(scene, cfg, a.threads, [](const std::string&) {});
-    EngineOptions eo;
-    eo.threads = a.threads;
-    eo.neighbor = cfg.neighbor;
-    std::unique_ptr<Engine> e;
-    if (init.state) e = std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo);
-    else e = std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
-    e->set_z_base(init.z_base);
+    std::unique_ptr<Engine> e = make_engine(init, cfg, a.threads);
     const double theta = scene.num("flow.theta_deg");
     e->set_theta(theta);
 

@@ -40,12 +40,7 @@ int run_live(const LiveArgs& a) {
     InitialState init = prepare_initial_state(scene, cfg, threads, [](const std::string& m) {
       std::printf("%s\n", m.c_str());
     });
-    EngineOptions eo;
-    eo.threads = threads;
-    eo.neighbor = cfg.neighbor;
-    std::unique_ptr<Engine> e = init.state ? std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo)
-                                           : std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
-    e->set_z_base(init.z_base);
+    std::unique_ptr<Engine> e = make_engine(init, cfg, threads);
     // Start from a flowing state: a short erase stage at the scene's erase angle.
     if (!init.state && a.settle > 0) {
       e->set_theta(scene.stage_count() == 0 ? scene.num("protocol.erase_theta_deg") : 40.0);

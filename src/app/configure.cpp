@@ -262,4 +262,14 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
   return out;
 }
 
+std::unique_ptr<Engine> make_engine(InitialState& init, const ChuteConfig& cfg, int threads) {
+  EngineOptions eo;
+  eo.threads = threads;
+  eo.neighbor = cfg.neighbor;
+  std::unique_ptr<Engine> e = init.state ? std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo)
+                                         : std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
+  e->set_z_base(init.z_base);
+  return e;
+}
+
 }  // namespace chute

@@ -30,6 +30,10 @@ using LogFn = std::function<void(const std::string&)>;
 InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, int threads,
                                    const LogFn& log);
 
+// The engine that starts from `init` (its grains or state are moved out), on `threads` threads
+// with the scene's neighbour settings, its base height set.
+std::unique_ptr<Engine> make_engine(InitialState& init, const ChuteConfig& cfg, int threads);
+
 std::string default_cache_dir();
 
 }  // namespace chute

@@ -44,13 +44,7 @@ int probe_scene(const RunArgs& a, const ProbeOptions& o, nlohmann::json* summary
     write_text_atomic(dir + "/scene.toml", scene.resolved_toml());
     const double cpu0 = thread_cpu_seconds();
     InitialState init = prepare_initial_state(scene, cfg, threads, log);
-    EngineOptions eo;
-    eo.threads = threads;
-    eo.neighbor = cfg.neighbor;
-    std::unique_ptr<Engine> engine =
-        init.state ? std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo)
-                   : std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
-    engine->set_z_base(init.z_base);
+    std::unique_ptr<Engine> engine = make_engine(init, cfg, threads);
     Progress progress(scene.num("output.progress_interval"), a.quiet);
     Runner runner(*engine, cfg.stages, &progress);
     auto observers = make_observers(scene, cfg, dir);  // health checks and energy balance

@@ -173,8 +173,7 @@ int run_scene(const RunArgs& a, nlohmann::json* summary_out) {
       record.z_base = init.z_base;
       record.base_source = init.base_source;
       record.base_build_s = init.base_build_s;
-      if (init.state) engine = std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo);
-      else engine = std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
+      engine = make_engine(init, cfg, threads);
     }
     engine->set_z_base(record.z_base);
     const std::size_t n_base = engine->grains().count_fixed();
