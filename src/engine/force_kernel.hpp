@@ -186,7 +186,8 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
     if constexpr (Record) S.records.clear();
     const TouchInput tin{X, R, buf.row.data(), J, SX, SY, lx, ly};
     const TouchHistory th{TOUCH, SLIDE, HIST, hs};
-    // Passes A and B over the pairs of rows (grains i) [ra, rb).
+    // Passes A and B over the pairs of rows (grains i) [ra, rb). (Inlined at both calls: out of
+    // line, the captures by reference cost 7 % of a 1-thread step, measured.)
     auto rows = [&](std::size_t ra, std::size_t rb) __attribute__((always_inline)) {
       // ---- A: which listed pairs touch ----
       const std::size_t nk = touching_pairs<Update>(tin, th, START[ra], START[rb], PAIR, GI);
