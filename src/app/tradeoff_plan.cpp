@@ -112,47 +112,38 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   ref.t_relax = p.t_relax;
   p.points.push_back(ref);
   auto has = [&](const std::string& a) { return std::find(o.axes.begin(), o.axes.end(), a) != o.axes.end(); };
-  if (has("k_n"))
-    for (std::size_t i = 1; i < o.k_n.size(); ++i) {
-      if (o.k_n[i] == ref.k_n) continue;
+  // One point per rung of an axis after the first (the reference's), skipping rungs equal to it.
+  auto ladder = [&](const char* axis, const std::vector<double>& rungs, auto&& set) {
+    if (!has(axis)) return;
+    for (std::size_t i = 1; i < rungs.size(); ++i) {
+      if (rungs[i] == rungs[0]) continue;
       TradeoffPoint t = ref;
-      t.axis = "k_n";
-      t.k_n = o.k_n[i];
-      t.name = "kn_" + folder_text(stiffness_label(t.k_n));
-      t.setting = "k_n = " + stiffness_label(t.k_n);
+      t.axis = axis;
+      set(t, rungs[i]);
       p.points.push_back(t);
     }
-  if (has("n_c"))
-    for (std::size_t i = 1; i < o.n_c.size(); ++i) {
-      if (o.n_c[i] == ref.n_c) continue;
-      TradeoffPoint t = ref;
-      t.axis = "n_c";
-      t.n_c = o.n_c[i];
-      t.name = "nc_" + folder_text(num(t.n_c));
-      t.setting = "n_c = " + num(t.n_c);
-      p.points.push_back(t);
-    }
-  if (has("box"))
-    for (std::size_t i = 1; i < o.box.size(); ++i) {
-      if (o.box[i] == o.box[0]) continue;
-      TradeoffPoint t = ref;
-      t.axis = "box";
-      t.lx = p.lx * std::sqrt(o.box[i]);
-      t.ly = p.ly * std::sqrt(o.box[i]);
-      t.name = "box_" + folder_text(num(o.box[i]));
-      t.setting = "box " + num(t.lx) + " x " + num(t.ly) + " d (" + num(o.box[i]) + " of the area)";
-      p.points.push_back(t);
-    }
-  if (has("t_avg"))
-    for (std::size_t i = 1; i < o.t_avg.size(); ++i) {
-      if (o.t_avg[i] == o.t_avg[0]) continue;
-      TradeoffPoint t = ref;
-      t.axis = "t_avg";
-      t.t_avg = p.t_measure * o.t_avg[i];
-      t.name = "tavg_" + folder_text(num(o.t_avg[i]));
-      t.setting = "averaging " + num(t.t_avg) + " (" + num(o.t_avg[i]) + " of it)";
-      p.points.push_back(t);
-    }
+  };
+  ladder("k_n", o.k_n, [&](TradeoffPoint& t, double k) {
+    t.k_n = k;
+    t.name = "kn_" + folder_text(stiffness_label(k));
+    t.setting = "k_n = " + stiffness_label(k);
+  });
+  ladder("n_c", o.n_c, [&](TradeoffPoint& t, double n) {
+    t.n_c = n;
+    t.name = "nc_" + folder_text(num(n));
+    t.setting = "n_c = " + num(n);
+  });
+  ladder("box", o.box, [&](TradeoffPoint& t, double f) {
+    t.lx = p.lx * std::sqrt(f);
+    t.ly = p.ly * std::sqrt(f);
+    t.name = "box_" + folder_text(num(f));
+    t.setting = "box " + num(t.lx) + " x " + num(t.ly) + " d (" + num(f) + " of the area)";
+  });
+  ladder("t_avg", o.t_avg, [&](TradeoffPoint& t, double f) {
+    t.t_avg = p.t_measure * f;
+    t.name = "tavg_" + folder_text(num(f));
+    t.setting = "averaging " + num(t.t_avg) + " (" + num(f) + " of it)";
+  });
 
   auto make_spec = [&](const std::string& name) {
     SweepSpec s;
