@@ -132,7 +132,6 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
                              (nested ? std::string("it was called inside a parallel region that allows no nested team")
                                      : "OMP_THREAD_LIMIT is " + std::to_string(omp_get_thread_limit())));
   const double half_skin = 0.5 * nb_.options().skin;
-  const double lim2 = half_skin * half_skin;
   // Two slots per thread, by step parity: a thread may write the next step's results while
   // another still reads this step's.
   if (static_cast<int>(slots_.size()) < 2 * T) slots_.resize(2 * T);
@@ -193,13 +192,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     if (part != 1) update(S.shared, S.end, mode, false, sl, true);
     if (part != 0) update(S.begin, S.shared, mode, halo, sl, false);
   };
-  auto moved = [&](std::size_t b, std::size_t e) {
-    const Vec3* x0 = nb_.x_at_build().data();
-    if (nb_.x_at_build().size() != n) return true;
-    bool m = false;
-    for (std::size_t i = b; i < e; ++i) m |= !g_.fixed[i] && (g_.x[i] - x0[i]).squaredNorm() > lim2;
-    return m;
-  };
+  auto moved = [&](std::size_t b, std::size_t e) { return nb_.moved_past_half_skin(g_, b, e); };
   // After a drift: gravity's work (threads in order) and the rebuild decision, the same in
   // every thread. `bound` is that thread's copy of drift_bound_.
   // The bound is summed in floating point, the displacements too: the exact test runs a
@@ -282,12 +275,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
         update_own(t, mode, mine, T > 1, 1);
         barrier.wait();
         if (t == 0) {
-          for (int u = 0; u < T; ++u) {
-            const KernelTally& k = slot(u, sl).tally;
-            tally_.diss_normal += k.diss_normal;
-            tally_.diss_tangential += k.diss_tangential;
-            tally_.diss_sliding += k.diss_sliding;
-          }
+          for (int u = 0; u < T; ++u) add_dissipation(tally_, slot(u, sl).tally);
           ++step_;
           time_ += dt;
         }

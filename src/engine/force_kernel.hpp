@@ -414,13 +414,18 @@ inline void force_halo_add(Grains& g, int threads, const ForceBuffers& buf, std:
   }
 }
 
-// Adds the threads' dissipation of one evaluation to `tally`, in thread order.
+// Adds one thread's dissipation of one evaluation to `tally`.
+inline void add_dissipation(EnergyTally& tally, const KernelTally& k) {
+  tally.diss_normal += k.diss_normal;
+  tally.diss_tangential += k.diss_tangential;
+  tally.diss_sliding += k.diss_sliding;
+}
+// Adds the threads' dissipation of one evaluation to `tally`, in thread order; returns their
+// elastic energy.
 inline double force_tallies(int threads, const ForceBuffers& buf, EnergyTally& tally) {
   double e = 0;
   for (int t = 0; t < threads; ++t) {
-    tally.diss_normal += buf.th[t].tally.diss_normal;
-    tally.diss_tangential += buf.th[t].tally.diss_tangential;
-    tally.diss_sliding += buf.th[t].tally.diss_sliding;
+    add_dissipation(tally, buf.th[t].tally);
     e += buf.th[t].tally.elastic;
   }
   return e;

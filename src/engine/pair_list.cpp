@@ -29,15 +29,12 @@ double NeighborBuilder::max_displacement(const Grains& g) const {
   return std::sqrt(m2);
 }
 
-bool NeighborBuilder::needs_rebuild(const Grains& g) const {
+bool NeighborBuilder::moved_past_half_skin(const Grains& g, std::size_t b, std::size_t e) const {
   if (x_at_build_.size() != g.size()) return true;
   const double lim2 = 0.25 * opt_.skin * opt_.skin;
-  const std::size_t n = g.size();
-  int flag = 0;
-#pragma omp parallel for num_threads(opt_.threads) reduction(| : flag) schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (!g.fixed[i] && (g.x[i] - x_at_build_[i]).squaredNorm() > lim2) flag = 1;
-  return flag != 0;
+  bool m = false;
+  for (std::size_t i = b; i < e; ++i) m |= !g.fixed[i] && (g.x[i] - x_at_build_[i]).squaredNorm() > lim2;
+  return m;
 }
 
 void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {

@@ -38,8 +38,9 @@ class NeighborBuilder {
 
   // Wraps positions, optionally re-sorts grains, rebuilds the list (carrying history).
   void build(Grains& g, const Box& box, PairList& list);
-  // True when some grain has moved more than skin/2 since the last build.
-  bool needs_rebuild(const Grains& g) const;
+  // True when a flowing grain of [b, e) has moved more than skin/2 since the last build (and
+  // before the first build).
+  bool moved_past_half_skin(const Grains& g, std::size_t b, std::size_t e) const;
   double max_displacement(const Grains& g) const;  // of a flowing grain since the last build
   std::int64_t builds() const { return builds_; }
   const NeighborOptions& options() const { return opt_; }
