@@ -261,7 +261,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       std::int64_t sl = s;
       double bound = drift_bound_;
       for (;;) {
-        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, T, buf_, t, /*preset=*/true,
+        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, buf_, t, /*preset=*/true,
                                      [&] { halo_flags_[t].publish(sl + 1); });
         ++sl;
         const int mode = sl < nsteps ? 1 : 2;

@@ -115,7 +115,7 @@ inline void split_by_cost(std::size_t n, int threads, ForceBuffers& buf) {
 // dissipation in S.tally (otherwise, as at setup, springs are read as they are and nothing is
 // written back); when Record, fills S.records with the thread's touching contacts (the rows
 // reaching the halo first, each in pair order). Call force_prepare first (once per list), and
-// from inside a parallel region of `threads` threads.
+// from inside a parallel region with one thread per split range.
 // `preset`: g.f / g.t of the thread's grains already hold gravity and zero (the step loop's
 // grain pass writes them once it has used the last forces), so the kernel need not clear them.
 // `halo_done()` is called once the halo buffer is written and no halo grain will be read again.
@@ -125,7 +125,7 @@ struct NoSignal {
 
 template <class L, bool Record, bool Update, class Signal = NoSignal>
 void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
-                  int threads, ForceBuffers& buf, int tid, bool preset = false, Signal&& halo_done = {}) {
+                  ForceBuffers& buf, int tid, bool preset = false, Signal&& halo_done = {}) {
   constexpr int hs = L::history_size;
   const double lx = box.lx, ly = box.ly;
   const double dtl = Update ? dt : 0.0;  // setup: springs as they are (LAMMPS: no shear update)
@@ -385,19 +385,15 @@ inline void force_prepare(const Grains& g, const PairList& list, const Box& box,
   std::size_t reach = 0;  // the highest halo end of the threads below
   for (int t = 0; t < threads; ++t) {
     ThreadScratch& S = buf.th[t];
-    std::size_t hi = S.end;
-    for (auto p = list.start[S.begin]; p < list.start[S.end]; ++p)
-      hi = std::max(hi, static_cast<std::size_t>(list.j[p]) + 1);
-    S.hi = hi;
-    S.upper = S.end;
-    for (std::size_t i = S.begin; i < S.end && S.upper == S.end; ++i)
-      for (auto p = list.start[i]; p < list.start[i + 1]; ++p)
-        if (static_cast<std::size_t>(list.j[p]) >= S.end) {
-          S.upper = i;
-          break;
-        }
+    S.hi = S.upper = S.end;
+    for (std::size_t i = S.begin; i < S.end; ++i)
+      for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
+        const auto j = static_cast<std::size_t>(list.j[p]);
+        if (j >= S.end && S.upper == S.end) S.upper = i;  // the first row reaching the halo
+        S.hi = std::max(S.hi, j + 1);
+      }
     S.shared = std::min(S.end, std::max(S.begin, reach));
-    reach = std::max(reach, hi);
+    reach = std::max(reach, S.hi);
   }
 }
 
@@ -440,7 +436,7 @@ void compute_forces_impl(Grains& g, const Box& box, PairList& list, const L& law
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    force_thread<L, Record, Update>(g, box, list, law, grav, dt, threads, buf, t);
+    force_thread<L, Record, Update>(g, box, list, law, grav, dt, buf, t);
     if (threads > 1) {
 #pragma omp barrier
       force_halo_add(g, threads, buf, buf.th[t].begin, buf.th[t].end);

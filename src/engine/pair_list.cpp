@@ -92,8 +92,8 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
   order_.resize(n);
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::int32_t>(i);
-  // perm_[new index] = old index, inv_[old index] = new index (identities without sorting).
-  perm_.resize(n);
+  // inv_[old index] = new index (the identity without sorting): how the old list's history
+  // finds its pairs in the new one.
   inv_.resize(n);
   const bool sorted = opt_.sort;
   if (sorted) {
@@ -101,14 +101,13 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
     // passes over the grains.)
     g.permute(order_);
     for (std::size_t k = 0; k < n; ++k) {
-      perm_[k] = order_[k];
       inv_[order_[k]] = static_cast<std::int32_t>(k);
       order_[k] = static_cast<std::int32_t>(k);
     }
     for (std::size_t c = 0; c < ncells; ++c)  // grains of cell c now sit in [CS[c], CS[c + 1])
       std::fill(cell_of_.begin() + cell_start_[c], cell_of_.begin() + cell_start_[c + 1], static_cast<std::int32_t>(c));
   } else {
-    for (std::size_t k = 0; k < n; ++k) perm_[k] = inv_[k] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n; ++k) inv_[k] = static_cast<std::int32_t>(k);
   }
 
   // Pairs (i, j > i) within r_i + r_j + skin, found in one pass. The stencil is walked row by
@@ -199,28 +198,21 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
           const bool own = row == own_row;
           if (sorted) {
             // Cells x - 1, x, x + 1 of a row are contiguous: one scan, those wrapped across
-            // the periodic boundary apart, in the same order x - 1, x, x + 1 as below. In i's
-            // own row, x - 1 and a wrapped x + 1 hold lower indices only.
+            // the periodic boundary apart, in the order x - 1, x, x + 1. In i's own row,
+            // x - 1 and a wrapped x + 1 hold lower indices only.
             if (cx == 0) scan(i, CS[row + ncx - 1], CS[row + ncx], -1, sy);
             const int c0 = cx > 0 ? cx - 1 : cx, c1 = cx + 1 < ncx ? cx + 1 : cx;
             scan(i, own ? static_cast<std::int32_t>(i) + 1 : CS[row + c0], CS[row + c1 + 1], 0, sy);
             if (cx + 1 == ncx && !own) scan(i, CS[row], CS[row + 1], 1, sy);
             continue;
           }
-          // x - 1 (wrapped to the end of the row when cx = 0)
-          if (cx > 0) {
-            if (!(sorted && own)) scan(i, CS[row + cx - 1], CS[row + cx], 0, sy);
-          } else {
-            scan(i, CS[row + ncx - 1], CS[row + ncx], -1, sy);
-          }
-          // x itself (after i in i's own cell when sorted)
-          scan(i, (sorted && own) ? static_cast<std::int32_t>(i) + 1 : CS[row + cx], CS[row + cx + 1], 0, sy);
-          // x + 1 (wrapped to the start of the row when cx = ncx - 1)
-          if (cx + 1 < ncx) {
-            scan(i, CS[row + cx + 1], CS[row + cx + 2], 0, sy);
-          } else if (!(sorted && own)) {
-            scan(i, CS[row], CS[row + 1], 1, sy);
-          }
+          // Unsorted: the three cells apart, x - 1 wrapped to the end of the row when cx = 0,
+          // x + 1 to its start when cx = ncx - 1 (scan keeps only partners j > i).
+          if (cx > 0) scan(i, CS[row + cx - 1], CS[row + cx], 0, sy);
+          else scan(i, CS[row + ncx - 1], CS[row + ncx], -1, sy);
+          scan(i, CS[row + cx], CS[row + cx + 1], 0, sy);
+          if (cx + 1 < ncx) scan(i, CS[row + cx + 1], CS[row + cx + 2], 0, sy);
+          else scan(i, CS[row], CS[row + 1], 1, sy);
         }
       }
       list.start[i + 1] = static_cast<std::int32_t>(m - m0);
@@ -281,7 +273,7 @@ void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
 
 std::size_t NeighborBuilder::memory_bytes() const {
   return x_at_build_.capacity() * sizeof(Vec3) +
-         (cell_of_.capacity() + cell_start_.capacity() + order_.capacity() + perm_.capacity() + fill_.capacity()) * 4 +
+         (cell_of_.capacity() + cell_start_.capacity() + order_.capacity() + fill_.capacity()) * 4 +
          inv_.capacity() * 4 + (old_.start.capacity() + old_.j.capacity()) * 4 + (old_.touching.capacity() + old_.sliding.capacity()) +
          old_.history.capacity() * sizeof(double) + [&] {
            std::size_t b = 0;

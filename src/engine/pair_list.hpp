@@ -64,7 +64,7 @@ class NeighborBuilder {
   };
   NeighborOptions opt_;
   std::vector<Vec3> x_at_build_;
-  std::vector<std::int32_t> cell_of_, cell_start_, order_, perm_, inv_, fill_;
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, inv_, fill_;
   OldList old_;
   std::vector<Candidates> tbuf_;
   std::int64_t builds_ = 0;
