@@ -1,5 +1,4 @@
 #include "engine/pair_list.hpp"
-#include "engine/touch_test.hpp"  // (CHUTE_TOUCH_AVX512: the AVX-512 subset the packed loops use)
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +7,8 @@
 #include <string>
 
 #include <omp.h>
+
+#include "engine/touch_test.hpp"  // CHUTE_TOUCH_AVX512: the AVX-512 subset the packed scan uses
 
 namespace chute {
 
