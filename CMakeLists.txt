@@ -67,7 +67,7 @@ if(CHUTELAB_FUZZ)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
   # The scene fuzzer also checks the scene -> configuration step of the app layer.
-  target_sources(fuzz_scene PRIVATE src/app/configure.cpp)
+  target_sources(fuzz_scene PRIVATE src/run/configure.cpp)
   add_executable(make_fuzz_corpus tests/fuzz/make_fuzz_corpus.cpp)
   target_link_libraries(make_fuzz_corpus PRIVATE chutelab_core)
   return()
@@ -82,9 +82,11 @@ if(RENDER_SOURCES)
   vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
 endif()
 
-# The drivers (run, sweep, bench, ...) as a library the tests link too; main.cpp on top.
-file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
+# The drivers as a library the tests link too, main.cpp on top: the one run (src/run), the studies
+# (src/studies/*), the classroom (demo, live), the bench and the commands (src/cli).
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/run/*.cpp src/studies/*/*.cpp src/classroom/*.cpp
+  src/bench/*.cpp src/cli/*.cpp)
+list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 add_library(chutelab_app STATIC ${APP_SOURCES})
 target_link_libraries(chutelab_app PUBLIC chutelab_core CLI11::CLI11)
 if(TARGET chutelab_render)
@@ -94,7 +96,7 @@ if(MPI_C_FOUND)
   target_link_libraries(chutelab_app PUBLIC MPI::MPI_C)
   target_compile_definitions(chutelab_app PUBLIC CHUTELAB_HAVE_MPI=1)
 endif()
-add_executable(chutelab src/app/main.cpp)
+add_executable(chutelab src/cli/main.cpp)
 target_link_libraries(chutelab PRIVATE chutelab_app)
 # The off-screen GL shim resolves GLX entry points from the executable itself.
 set_target_properties(chutelab PROPERTIES ENABLE_EXPORTS ON)

@@ -252,7 +252,7 @@ if mu:
                     "gravity power exceeds the measured dissipation by the growth of kinetic energy | — |")
 
 # ---- cost of each sweep (docs/reproduction.md's wall-time table) ---------------------------
-RATE, K_REF, EXPONENT = 20.7e6, 5.6e4, 0.086  # the engine's single-core rate (src/app/sweep_plan.hpp)
+RATE, K_REF, EXPONENT = 20.7e6, 5.6e4, 0.086  # the engine's single-core rate (src/studies/sweep/sweep_plan.hpp)
 costs = []
 for sweep, fig in [("phase_diagram", "Fig. 2"), ("profiles_theta", "Figs. 3-7 (a)"), ("profiles_height", "Figs. 3-7 (b)"),
                    ("profiles_stiffness", "Figs. 3-7 (c)"), ("mu_effect", "Figs. 8-9, 10"), ("mu_angles", "Fig. 10")]:

@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/demo_driver.hpp"
-#include "app/demo_file.hpp"
-#include "app/configure.hpp"
-#include "app/demo_sampler.hpp"
+#include "classroom/demo_driver.hpp"
+#include "classroom/demo_file.hpp"
+#include "run/configure.hpp"
+#include "classroom/demo_sampler.hpp"
 #include "io/scene.hpp"
 
 namespace fs = std::filesystem;

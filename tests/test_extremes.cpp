@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "app/configure.hpp"
-#include "app/run_command.hpp"
+#include "run/configure.hpp"
+#include "run/run_command.hpp"
 #include "measure/health.hpp"
 #include "test_util.hpp"
 

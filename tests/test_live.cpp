@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/live_session.hpp"
+#include "classroom/live_session.hpp"
 
 namespace fs = std::filesystem;
 using namespace chute;

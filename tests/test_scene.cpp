@@ -1,7 +1,7 @@
 // Scene parsing: defaults, overrides, and errors that name the key, the value and the range.
 #include <gtest/gtest.h>
 
-#include "app/configure.hpp"
+#include "run/configure.hpp"
 #include "io/scene.hpp"
 #include "io/scene_schema.hpp"
 

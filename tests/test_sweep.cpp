@@ -11,8 +11,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "app/sweep_plots.hpp"
-#include "app/sweep_mpi.hpp"
+#include "studies/sweep/sweep_plots.hpp"
+#include "studies/sweep/sweep_mpi.hpp"
 #include "sweep_test_util.hpp"
 
 using namespace chute;

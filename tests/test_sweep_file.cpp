@@ -7,9 +7,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "app/sweep_plan.hpp"
-#include "app/sweep_spec.hpp"
-#include "app/sweep_table.hpp"
+#include "studies/sweep/sweep_plan.hpp"
+#include "studies/sweep/sweep_spec.hpp"
+#include "studies/sweep/sweep_table.hpp"
 #include "sweep_test_util.hpp"
 
 using namespace chute;

@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "app/tradeoff_plan.hpp"
-#include "app/tradeoff_table.hpp"
+#include "studies/tradeoff/tradeoff_plan.hpp"
+#include "studies/tradeoff/tradeoff_table.hpp"
 #include "io/h5file.hpp"
 #include "measure/deviation.hpp"
 #include "measure_fixtures.hpp"

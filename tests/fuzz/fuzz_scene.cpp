@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/configure.hpp"
+#include "run/configure.hpp"
 #include "io/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,0 +1,134 @@
+// `chutelab bench-worker SCENE`: ChuteLab's side of the benchmark, run as its own process so its
+// memory and time are measured like the peers'. Loads the scene's initial state, builds the
+// engine (neighbour list and setup forces, not timed), then times `steps` steps through the
+// ordinary Runner, with a kinetic-energy trace and optionally the scene's observers.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_worker.hpp"
+#include "run/configure.hpp"
+#include "run/exit_codes.hpp"
+#include "run/observers.hpp"
+#include "run/runner.hpp"
+
+namespace chute {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+long current_rss_kb() {
+  std::ifstream f("/proc/self/statm");
+  long pages_total = 0, pages_rss = 0;
+  f >> pages_total >> pages_rss;
+  return pages_rss * (::sysconf(_SC_PAGESIZE) / 1024);
+}
+
+// Kinetic energy every `every` steps: the physics check against the peers.
+class KeTrace : public Observer {
+ public:
+  explicit KeTrace(std::int64_t every) : every_(every) {}
+  const char* name() const override { return "ke_trace"; }
+  std::int64_t interval() const override { return every_; }
+  void observe(const Snapshot& s) override { trace.emplace_back(s.step, kinetic_energy(s.grains)); }
+  std::vector<std::pair<std::int64_t, double>> trace;
+
+ private:
+  std::int64_t every_;
+};
+
+}  // namespace
+
+int bench_worker(const WorkerArgs& a) {
+  try {
+    const long rss0 = current_rss_kb();
+    // Output-cost runs: frames evenly over the timed steps (the interval is a scene key in time).
+    std::vector<std::string> sets;
+    auto every = [&](int frames) {
+      const Scene s = Scene::from_file(a.scene);
+      char b[64];
+      std::snprintf(b, sizeof b, "%.17g", double(a.steps) * chute_config(s).model.dt / frames);
+      return std::string(b);
+    };
+    if (a.vtu_frames > 0) sets.push_back("output.vtk_interval=" + every(a.vtu_frames));
+    if (a.png_frames > 0) sets.push_back("output.snapshot_interval=" + every(a.png_frames));
+    Scene scene = Scene::from_file(a.scene, sets);
+    ChuteConfig cfg = chute_config(scene);
+    InitialState init = prepare_initial_state(scene, cfg, a.threads, [](const std::string&) {});
+    std::unique_ptr<Engine> e = make_engine(init, cfg, a.threads);
+    const double theta = scene.num("flow.theta_deg");
+    e->set_theta(theta);
+
+    const std::int64_t step0 = e->step();
+    Runner runner(*e, {Stage{"bench", theta, double(a.steps) * cfg.model.dt, true, StageEnd::Duration}}, nullptr);
+    KeTrace ke(a.ke_every);
+    ke.trace.emplace_back(e->step(), kinetic_energy(e->grains()));
+    runner.add(&ke);
+    std::vector<std::unique_ptr<Observer>> obs;
+    std::string obs_dir;
+    if (a.observers) {
+      obs_dir = a.json + ".observers";
+      fs::create_directories(obs_dir);
+      obs = make_observers(scene, cfg, obs_dir);
+      for (auto& o : obs) runner.add(o.get());
+    }
+    struct rusage ru0 {};
+    ::getrusage(RUSAGE_SELF, &ru0);
+    const RunOutcome out = runner.run();
+    const long rss1 = current_rss_kb();
+    struct rusage ru {};
+    ::getrusage(RUSAGE_SELF, &ru);
+
+    nlohmann::json j;
+    j["steps"] = e->step() - step0;
+    j["wall_s"] = out.wall_s;
+    auto secs = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    j["cpu_s"] = secs(ru.ru_utime) + secs(ru.ru_stime) - secs(ru0.ru_utime) - secs(ru0.ru_stime);
+    j["grains"] = e->grains().size();
+    j["frozen"] = e->grains().count_fixed();
+    j["threads"] = a.threads;
+    j["dt"] = cfg.model.dt;
+    j["particle_steps_per_s"] = out.particle_steps_per_s;
+    j["tau_per_s"] = double(e->step() - step0) * cfg.model.dt / out.wall_s;
+    j["neighbor_builds"] = e->neighbor_builds();
+    {
+      std::size_t touching = 0;
+      for (auto t : e->pairs().touching) touching += t;
+      j["pairs"] = e->pairs().size();
+      j["touching_pairs"] = touching;
+    }
+    j["engine_bytes"] = double(e->memory_bytes());
+    j["rss_growth_kb"] = double(rss1 - rss0);
+    j["peak_rss_kb"] = ru.ru_maxrss;
+    auto names = nlohmann::json::array();
+    for (auto& o : obs) names.push_back(o->name());
+    j["observers"] = names;
+    if (a.vtu_frames > 0 || a.png_frames > 0) j["frames"] = a.vtu_frames > 0 ? a.vtu_frames : a.png_frames;
+    auto trace = nlohmann::json::array();
+    for (auto& [s, k] : ke.trace) trace.push_back({s, k});
+    j["ke"] = trace;
+    if (!obs.empty()) {
+      nlohmann::json sum;
+      const Snapshot s = runner.snapshot();
+      for (auto& o : obs) o->finish(s, sum);
+    }
+    std::ofstream f(a.json);
+    f << j.dump() << "\n";
+    if (!f) {
+      std::fprintf(stderr, "error: cannot write %s\n", a.json.c_str());
+      return 1;
+    }
+    return 0;
+  } catch (...) {
+    return report_failure(std::current_exception());
+  }
+}
+
+}  // namespace chute

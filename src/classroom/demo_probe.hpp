@@ -1,0 +1,29 @@
+#pragma once
+// One run of a scene with the demo sampler attached beside the scene's own observers: the
+// measuring tool of the demo's fidelity search (`chutelab demo-probe`). Writes DIR/scene.toml,
+// DIR/summary.json (the run command's main entries, the profile module's averages, and the
+// sampler's under "demo_sampler", with the run's CPU time, which a shared machine does not
+// inflate the way it inflates wall time) and DIR/series.csv (the sampler's time series).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "classroom/demo_sampler.hpp"
+#include "run/run_command.hpp"
+
+namespace chute {
+
+struct ProbeOptions {
+  double sample_interval = 0.5;  // sqrt(d/g) between samples
+  double bin_width = 0.5;        // d, depth bins of the local temperature
+  int blocks = 8;                // blocks of the standard errors
+  bool live_series = false;      // append each sample to DIR/series.live.csv while running
+};
+
+// Same exit codes as run_scene(). The summary is returned through summary_out when given.
+int probe_scene(const RunArgs& a, const ProbeOptions& o, nlohmann::json* summary_out = nullptr);
+
+// CPU seconds used so far by the calling thread (the engine runs on it at one thread).
+double thread_cpu_seconds();
+
+}  // namespace chute

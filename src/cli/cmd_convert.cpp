@@ -1,0 +1,139 @@
+// Subcommand convert: ChuteLab state files (.h5) <-> LAMMPS data files (atom_style sphere), so
+// LAMMPS and LIGGGHTS can start from exactly ChuteLab's grains and back.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "run/configure.hpp"
+#include "chute/base_builder.hpp"
+#include "io/h5file.hpp"
+#include "io/lammps_data.hpp"
+#include "io/run_folder.hpp"
+#include "io/state_file.hpp"
+
+namespace chute {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ConvertArgs {
+  std::string in, out, scene;
+  std::vector<std::string> sets;
+  std::vector<int> frozen = {2};
+  int threads = 1;
+  bool force = false;
+};
+
+int h5_to_data(const ConvertArgs& a) {
+  const H5File f = H5File::open_read(a.in);
+  const std::string format = f.has_attr("/", "format") ? f.attr_str("/", "format") : "";
+  Grains g;
+  Box box;
+  std::string what;
+  if (format == "chutelab-state") {
+    StateMeta meta;
+    EngineState s = read_state(a.in, &meta);
+    g = std::move(s.grains);
+    box = meta.box;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "state at t = %.9g, step %lld, theta = %.6g deg", s.time,
+                  static_cast<long long>(s.step), s.theta_deg);
+    what = buf;
+  } else if (format == "chutelab-grains") {
+    g = read_grains(a.in, &box, nullptr);
+    what = "grains file";
+  } else {
+    std::fprintf(stderr, "error: '%s' is an HDF5 file but not a ChuteLab state or grains file\n", a.in.c_str());
+    return 2;
+  }
+  write_lammps_data(a.out, g, box,
+                    "LAMMPS data file written by ChuteLab " + std::string(CHUTELAB_VERSION) + " from '" +
+                        fs::path(a.in).filename().string() + "' (" + what +
+                        "); atom type 1 = flowing grain, type 2 = frozen base grain");
+  std::printf("%s -> %s: %zu grains (%zu frozen, type 2), box %.6g x %.6g\n", a.in.c_str(), a.out.c_str(),
+              g.size(), g.count_fixed(), box.lx, box.ly);
+  return 0;
+}
+
+int data_to_h5(const ConvertArgs& a) {
+  LammpsTypes types;
+  types.frozen = std::set<int>(a.frozen.begin(), a.frozen.end());
+  LammpsData d = read_lammps_data(a.in, types);
+  // The state holds forces and a pair list, so it needs a contact model: the scene's (or the
+  // defaults), with the data file's box.
+  std::vector<std::string> sets = a.sets;
+  sets.push_back("box.lx=" + std::to_string(d.box.lx));
+  sets.push_back("box.ly=" + std::to_string(d.box.ly));
+  Scene scene = a.scene.empty() ? Scene::from_string("", sets, "convert") : Scene::from_file(a.scene, sets);
+  ChuteConfig cfg = chute_config(scene);
+  cfg.box = d.box;  // exact, not the decimal text
+  EngineOptions eo;
+  eo.threads = a.threads;
+  eo.neighbor = cfg.neighbor;
+  const std::size_t n = d.grains.size(), nf = d.grains.count_fixed();
+  const double z_base = nf ? base_surface_height(d.grains, cfg.box) : 0.0;
+  Engine e(std::move(d.grains), cfg.box, cfg.model, eo);
+  e.set_theta(scene.num("flow.theta_deg"));
+  e.set_z_base(z_base);
+  write_state_atomic(a.out, e.state(), StateMeta{cfg.box, z_base, scene.resolved_toml()});
+  std::printf("%s -> %s: %zu grains (%zu frozen), box %.6g x %.6g, z_base = %.6g\n", a.in.c_str(),
+              a.out.c_str(), n, nf, cfg.box.lx, cfg.box.ly, z_base);
+  return 0;
+}
+
+bool is_h5_name(const std::string& p) {
+  const std::string ext = fs::path(p).extension().string();
+  return ext == ".h5" || ext == ".hdf5";
+}
+
+int convert(const ConvertArgs& a) {
+  try {
+    if (fs::exists(a.out) && !a.force) {
+      std::fprintf(stderr, "error: '%s' exists; use --force to overwrite it\n", a.out.c_str());
+      return 2;
+    }
+    const bool in_h5 = is_hdf5_file(a.in);
+    if (in_h5 == is_h5_name(a.out)) {
+      std::fprintf(stderr, "error: '%s' is %s and '%s' would be one too: convert turns a ChuteLab .h5 state into "
+                   "a LAMMPS data file or back\n", a.in.c_str(), in_h5 ? "an HDF5 file" : "a data file",
+                   a.out.c_str());
+      return 2;
+    }
+    return in_h5 ? h5_to_data(a) : data_to_h5(a);
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const LammpsDataError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const H5Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_convert_command(CLI::App& app) {
+  auto a = std::make_shared<ConvertArgs>();
+  auto* c = app.add_subcommand(
+      "convert", "Convert a ChuteLab state (.h5) to a LAMMPS data file (atom_style sphere) or back");
+  c->add_option("in", a->in, "Input: ChuteLab .h5 state/grains file, or LAMMPS data file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("out", a->out, "Output: a data file (any name but .h5) or a .h5 state")->required();
+  c->add_option("--scene", a->scene, "Data -> .h5: the scene whose contact model evaluates the forces")
+      ->check(CLI::ExistingFile);
+  c->add_option("--set,-s", a->sets, "Data -> .h5: override a scene key (key=value)");
+  c->add_option("--frozen-type", a->frozen, "Data -> .h5: atom types that are frozen base grains (default 2)");
+  c->add_option("--threads,-j", a->threads, "Threads for the force evaluation")->check(CLI::Range(1, 1024));
+  c->add_flag("--force", a->force, "Overwrite OUT if it exists");
+  c->callback([a] { std::exit(convert(*a)); });
+}
+
+}  // namespace chute
