@@ -24,12 +24,15 @@ measure = true
 }
 
 inline std::string steady_flow_run() {
-  // 216 grains fluctuate: V_x over 10-unit half-windows wanders by ±5 %, so the steady test
-  // is widened to 10 % (the paper-sized defaults are 2 % over 100 units). The first 40 units
-  // let the flow leave its start-up acceleration behind before the judge may call it steady.
+  // 216 grains fluctuate: V_x over 10-unit half-windows wanders by ±5 % and one such pair
+  // of halves differed by 11 % on an AVX2 machine (a different rounding, so a different
+  // trajectory), so the steady test is widened to 10 % over halves of 15 units (the
+  // paper-sized defaults are 2 % over 100 units). Measured over seeds 1-7 with this window:
+  // |drift| 1.2-3.8 %, every run steady. The first 40 units let the flow leave its start-up
+  // acceleration behind before the judge may call it steady.
   return cached_run("steady-flow", tiny_chute(6.0, R"(
 [regime]
-window = 20.0
+window = 30.0
 drift_tol = 0.1
 ke_drift_tol = 0.2
 [[stage]]
@@ -44,7 +47,7 @@ until = "steady"
 [[stage]]
 name = "measure"
 theta_deg = 28.0
-duration = 40.0
+duration = 60.0
 measure = true
 )"));
 }
