@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run/configure.hpp"
-#include "run/run_command.hpp"
+#include "run/run.hpp"
 #include "measure/health.hpp"
 #include "test_util.hpp"
 

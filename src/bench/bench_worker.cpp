@@ -1,7 +1,7 @@
 // `chutelab bench-worker SCENE`: ChuteLab's side of the benchmark, run as its own process so its
 // memory and time are measured like the peers'. Loads the scene's initial state, builds the
-// engine (neighbour list and setup forces, not timed), then times `steps` steps through the
-// ordinary Runner, with a kinetic-energy trace and optionally the scene's observers.
+// engine (neighbour list and setup forces, not timed), then times `steps` steps of one stage
+// through the ordinary Run, with a kinetic-energy trace and optionally the scene's observers.
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -15,8 +15,7 @@
 #include "bench/bench_worker.hpp"
 #include "run/configure.hpp"
 #include "run/exit_codes.hpp"
-#include "run/observers.hpp"
-#include "run/runner.hpp"
+#include "run/run.hpp"
 
 namespace chute {
 
@@ -59,66 +58,70 @@ int bench_worker(const WorkerArgs& a) {
     };
     if (a.vtu_frames > 0) sets.push_back("output.vtk_interval=" + every(a.vtu_frames));
     if (a.png_frames > 0) sets.push_back("output.snapshot_interval=" + every(a.png_frames));
-    Scene scene = Scene::from_file(a.scene, sets);
-    ChuteConfig cfg = chute_config(scene);
-    InitialState init = prepare_initial_state(scene, cfg, a.threads, [](const std::string&) {});
-    std::unique_ptr<Engine> e = make_engine(init, cfg, a.threads);
-    const double theta = scene.num("flow.theta_deg");
-    e->set_theta(theta);
-
-    const std::int64_t step0 = e->step();
-    Runner runner(*e, {Stage{"bench", theta, double(a.steps) * cfg.model.dt, true, StageEnd::Duration}}, nullptr);
-    KeTrace ke(a.ke_every);
-    ke.trace.emplace_back(e->step(), kinetic_energy(e->grains()));
-    runner.add(&ke);
-    std::vector<std::unique_ptr<Observer>> obs;
-    std::string obs_dir;
+    RunArgs ra;
+    ra.scene = a.scene;
+    ra.sets = sets;
+    ra.threads = a.threads;
+    ra.quiet = true;
+    RunOptions ro;
+    ro.folder = false;  // the worker's result is its json; observers write into obs_dir
+    ro.scene_observers = a.observers;
+    ro.stage_judge = false;
+    ro.checkpoints = false;
+    ro.progress = false;
     if (a.observers) {
-      obs_dir = a.json + ".observers";
-      fs::create_directories(obs_dir);
-      obs = make_observers(scene, cfg, obs_dir);
-      for (auto& o : obs) runner.add(o.get());
+      ra.out = a.json + ".observers";
+      fs::create_directories(ra.out);
     }
-    struct rusage ru0 {};
+    Run run(ra, ro);
+    Engine& e = run.engine();
+    const ChuteConfig& cfg = run.config();
+    const double theta = run.scene().num("flow.theta_deg");
+    run.set_stages({Stage{"bench", theta, double(a.steps) * cfg.model.dt, true, StageEnd::Duration}});
+
+    const std::int64_t step0 = e.step();
+    KeTrace ke(a.ke_every);
+    ke.trace.emplace_back(e.step(), kinetic_energy(e.grains()));
+    run.add(&ke);
+    struct rusage ru0 {}, ru {};
+    long rss1 = 0;
+    run.on_steps_done([&](const RunOutcome&) {
+      rss1 = current_rss_kb();
+      ::getrusage(RUSAGE_SELF, &ru);
+    });
     ::getrusage(RUSAGE_SELF, &ru0);
-    const RunOutcome out = runner.run();
-    const long rss1 = current_rss_kb();
-    struct rusage ru {};
-    ::getrusage(RUSAGE_SELF, &ru);
+    const RunResult result = run.execute();
+    if (result.status != RunStatus::Done) return report_result(result);
+    const RunOutcome& out = result.outcome;
 
     nlohmann::json j;
-    j["steps"] = e->step() - step0;
+    j["steps"] = e.step() - step0;
     j["wall_s"] = out.wall_s;
     auto secs = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
     j["cpu_s"] = secs(ru.ru_utime) + secs(ru.ru_stime) - secs(ru0.ru_utime) - secs(ru0.ru_stime);
-    j["grains"] = e->grains().size();
-    j["frozen"] = e->grains().count_fixed();
+    j["grains"] = e.grains().size();
+    j["frozen"] = e.grains().count_fixed();
     j["threads"] = a.threads;
     j["dt"] = cfg.model.dt;
     j["particle_steps_per_s"] = out.particle_steps_per_s;
-    j["tau_per_s"] = double(e->step() - step0) * cfg.model.dt / out.wall_s;
-    j["neighbor_builds"] = e->neighbor_builds();
+    j["tau_per_s"] = double(e.step() - step0) * cfg.model.dt / out.wall_s;
+    j["neighbor_builds"] = e.neighbor_builds();
     {
       std::size_t touching = 0;
-      for (auto t : e->pairs().touching) touching += t;
-      j["pairs"] = e->pairs().size();
+      for (auto t : e.pairs().touching) touching += t;
+      j["pairs"] = e.pairs().size();
       j["touching_pairs"] = touching;
     }
-    j["engine_bytes"] = double(e->memory_bytes());
+    j["engine_bytes"] = double(e.memory_bytes());
     j["rss_growth_kb"] = double(rss1 - rss0);
     j["peak_rss_kb"] = ru.ru_maxrss;
     auto names = nlohmann::json::array();
-    for (auto& o : obs) names.push_back(o->name());
+    for (auto& o : run.scene_observers()) names.push_back(o->name());
     j["observers"] = names;
     if (a.vtu_frames > 0 || a.png_frames > 0) j["frames"] = a.vtu_frames > 0 ? a.vtu_frames : a.png_frames;
     auto trace = nlohmann::json::array();
     for (auto& [s, k] : ke.trace) trace.push_back({s, k});
     j["ke"] = trace;
-    if (!obs.empty()) {
-      nlohmann::json sum;
-      const Snapshot s = runner.snapshot();
-      for (auto& o : obs) o->finish(s, sum);
-    }
     std::ofstream f(a.json);
     f << j.dump() << "\n";
     if (!f) {

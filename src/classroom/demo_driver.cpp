@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/commands.hpp"
+#include "run/install_paths.hpp"
 #include "run/configure.hpp"
 #include "classroom/demo_probe.hpp"
 #include "classroom/demo_render.hpp"

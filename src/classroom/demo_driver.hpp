@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "classroom/demo_file.hpp"
-#include "run/run_command.hpp"
+#include "run/run.hpp"
 
 namespace chute {
 

@@ -1,15 +1,16 @@
 #pragma once
-// One run of a scene with the demo sampler attached beside the scene's own observers: the
+// One Run of a scene with the demo sampler attached beside the scene's own observers: the
 // measuring tool of the demo's fidelity search (`chutelab demo-probe`). Writes DIR/scene.toml,
-// DIR/summary.json (the run command's main entries, the profile module's averages, and the
-// sampler's under "demo_sampler", with the run's CPU time, which a shared machine does not
-// inflate the way it inflates wall time) and DIR/series.csv (the sampler's time series).
+// DIR/summary.json (every entry of `chutelab run`'s summary, the sampler's under "demo_sampler",
+// and the run's CPU time on its thread, which a shared machine does not inflate the way it
+// inflates wall time) and DIR/series.csv (the sampler's time series). Stages run their full
+// durations (no stage judge); no checkpoints, no final state.
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "classroom/demo_sampler.hpp"
-#include "run/run_command.hpp"
+#include "run/run.hpp"
 
 namespace chute {
 

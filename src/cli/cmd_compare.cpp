@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "run/exit_codes.hpp"
 #include "io/run_folder.hpp"
 #include "measure/run_table.hpp"
 
@@ -24,12 +25,8 @@ void add_compare_command(CLI::App& app) {
       const RunTable t = build_run_table(a->dirs);
       std::fputs(run_table_text(t, a->all).c_str(), stdout);
       if (!a->csv.empty()) write_text_atomic(a->csv, run_table_csv(t));
-    } catch (const RunTableError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      std::exit(2);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      std::exit(1);
+    } catch (...) {
+      std::exit(report_failure(std::current_exception()));
     }
     std::exit(0);
   });

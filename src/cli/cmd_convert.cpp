@@ -4,13 +4,14 @@
 #include <filesystem>
 #include <memory>
 
-#include "cli/commands.hpp"
-#include "run/configure.hpp"
 #include "chute/base_builder.hpp"
+#include "cli/commands.hpp"
 #include "io/h5file.hpp"
 #include "io/lammps_data.hpp"
 #include "io/run_folder.hpp"
 #include "io/state_file.hpp"
+#include "run/configure.hpp"
+#include "run/exit_codes.hpp"
 
 namespace chute {
 
@@ -26,28 +27,36 @@ struct ConvertArgs {
   bool force = false;
 };
 
+// The grains of a ChuteLab state or grains file, its box, and a line saying what it was.
+// A file HDF5 cannot read is bad input (InputError naming it).
+Grains read_h5_grains(const std::string& in, Box* box, std::string* what) {
+  try {
+    const H5File f = H5File::open_read(in);
+    const std::string format = f.has_attr("/", "format") ? f.attr_str("/", "format") : "";
+    if (format == "chutelab-state") {
+      StateMeta meta;
+      EngineState s = read_state(in, &meta);
+      *box = meta.box;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "state at t = %.9g, step %lld, theta = %.6g deg", s.time,
+                    static_cast<long long>(s.step), s.theta_deg);
+      *what = buf;
+      return std::move(s.grains);
+    }
+    if (format == "chutelab-grains") {
+      *what = "grains file";
+      return read_grains(in, box, nullptr);
+    }
+  } catch (const H5Error& e) {
+    throw InputError(e.what());
+  }
+  throw InputError("'" + in + "' is an HDF5 file but not a ChuteLab state or grains file");
+}
+
 int h5_to_data(const ConvertArgs& a) {
-  const H5File f = H5File::open_read(a.in);
-  const std::string format = f.has_attr("/", "format") ? f.attr_str("/", "format") : "";
-  Grains g;
   Box box;
   std::string what;
-  if (format == "chutelab-state") {
-    StateMeta meta;
-    EngineState s = read_state(a.in, &meta);
-    g = std::move(s.grains);
-    box = meta.box;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "state at t = %.9g, step %lld, theta = %.6g deg", s.time,
-                  static_cast<long long>(s.step), s.theta_deg);
-    what = buf;
-  } else if (format == "chutelab-grains") {
-    g = read_grains(a.in, &box, nullptr);
-    what = "grains file";
-  } else {
-    std::fprintf(stderr, "error: '%s' is an HDF5 file but not a ChuteLab state or grains file\n", a.in.c_str());
-    return 2;
-  }
+  const Grains g = read_h5_grains(a.in, &box, &what);
   write_lammps_data(a.out, g, box,
                     "LAMMPS data file written by ChuteLab " + std::string(CHUTELAB_VERSION) + " from '" +
                         fs::path(a.in).filename().string() + "' (" + what +
@@ -90,30 +99,14 @@ bool is_h5_name(const std::string& p) {
 
 int convert(const ConvertArgs& a) {
   try {
-    if (fs::exists(a.out) && !a.force) {
-      std::fprintf(stderr, "error: '%s' exists; use --force to overwrite it\n", a.out.c_str());
-      return 2;
-    }
+    if (fs::exists(a.out) && !a.force) throw InputError("'" + a.out + "' exists; use --force to overwrite it");
     const bool in_h5 = is_hdf5_file(a.in);
-    if (in_h5 == is_h5_name(a.out)) {
-      std::fprintf(stderr, "error: '%s' is %s and '%s' would be one too: convert turns a ChuteLab .h5 state into "
-                   "a LAMMPS data file or back\n", a.in.c_str(), in_h5 ? "an HDF5 file" : "a data file",
-                   a.out.c_str());
-      return 2;
-    }
+    if (in_h5 == is_h5_name(a.out))
+      throw InputError("'" + a.in + "' is " + (in_h5 ? "an HDF5 file" : "a data file") + " and '" + a.out +
+                       "' would be one too: convert turns a ChuteLab .h5 state into a LAMMPS data file or back");
     return in_h5 ? h5_to_data(a) : data_to_h5(a);
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const LammpsDataError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const H5Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

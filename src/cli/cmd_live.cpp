@@ -2,11 +2,12 @@
 #include <cstdio>
 #include <memory>
 
-#include "cli/commands.hpp"
-#include "run/configure.hpp"
+#include <cmath>
+
 #include "classroom/live_session.hpp"
-#include "run/run_command.hpp"
-#include "io/run_folder.hpp"
+#include "cli/commands.hpp"
+#include "run/exit_codes.hpp"
+#include "run/run.hpp"
 
 namespace chute {
 
@@ -22,42 +23,35 @@ struct LiveArgs {
 };
 
 int run_live(const LiveArgs& a) {
-  Scene scene;
-  ChuteConfig cfg;
-  std::string dir;
   try {
-    scene = Scene::from_file(a.scene, a.sets);
-    cfg = chute_config(scene);
-    dir = a.out.empty() ? "runs/live-" + scene.name() : a.out;
-    prepare_run_folder(dir, a.force);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  }
-  try {
-    const int threads = resolve_threads(a.threads);
-    write_text_atomic(dir + "/scene.toml", scene.resolved_toml());
-    InitialState init = prepare_initial_state(scene, cfg, threads, [](const std::string& m) {
-      std::printf("%s\n", m.c_str());
-    });
-    std::unique_ptr<Engine> e = make_engine(init, cfg, threads);
+    RunArgs ra;
+    ra.scene = a.scene;
+    ra.sets = a.sets;
+    ra.out = a.out;
+    ra.threads = a.threads;
+    ra.force = a.force;
+    RunOptions ro;
+    ro.default_prefix = "runs/live-";
+    ro.scene_observers = false;  // the session measures what it shows
+    Run run(ra, ro);             // the session steers the engine itself: no protocol
+    Engine& e = run.engine();
+    const Scene& scene = run.scene();
     // Start from a flowing state: a short erase stage at the scene's erase angle.
-    if (!init.state && a.settle > 0) {
-      e->set_theta(scene.stage_count() == 0 ? scene.num("protocol.erase_theta_deg") : 40.0);
+    if (!run.continues_state() && a.settle > 0) {
+      e.set_theta(scene.stage_count() == 0 ? scene.num("protocol.erase_theta_deg") : 40.0);
       std::printf("starting the flow (%.1f time units) ...\n", a.settle);
-      e->advance(std::llround(a.settle / cfg.model.dt));
+      e.advance(std::llround(a.settle / run.config().model.dt));
     }
-    e->set_theta(scene.num("flow.theta_deg"));
+    e.set_theta(scene.num("flow.theta_deg"));
     LiveOptions lo;
-    lo.dir = dir;
+    lo.dir = run.dir();
     lo.frame_interval = a.frame_interval;
     lo.duration = a.duration;
     lo.replay = a.replay;
-    LiveSession session(*e, lo, live_frame_renderer());
+    LiveSession session(e, lo, live_frame_renderer());
     return session.run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 }  // namespace

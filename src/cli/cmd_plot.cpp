@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "run/exit_codes.hpp"
 #include "run_plots.hpp"
 
 namespace chute {
@@ -31,17 +32,15 @@ std::vector<std::string> split(const std::string& s) {
 
 int do_plot(const PlotArgs& a) {
   namespace fs = std::filesystem;
-  for (const auto& r : a.runs)
-    if (!fs::is_directory(r)) {
-      std::fprintf(stderr, "error: no run folder '%s'\n", r.c_str());
-      return 2;
-    }
-  if (!(a.depth_lo < a.depth_hi)) {
-    std::fprintf(stderr, "error: --depth-lo %g must be below --depth-hi %g\n", a.depth_lo, a.depth_hi);
-    return 2;
-  }
   int written = 0;
   try {
+    for (const auto& r : a.runs)
+      if (!fs::is_directory(r)) throw InputError("no run folder '" + r + "'");
+    if (!(a.depth_lo < a.depth_hi)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "--depth-lo %g must be below --depth-hi %g", a.depth_lo, a.depth_hi);
+      throw InputError(b);
+    }
     std::vector<RunData> runs;
     std::vector<std::string> labels;
     for (const auto& r : a.runs) {
@@ -73,9 +72,8 @@ int do_plot(const PlotArgs& a) {
         ++written;
       }
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
   if (written == 0) {
     std::fprintf(stderr, "error: nothing to plot (no profiles.csv or timeseries.csv)\n");

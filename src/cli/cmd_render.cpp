@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "run/exit_codes.hpp"
 #include "render_bench.hpp"
 #include "run_render.hpp"
 
@@ -22,7 +23,11 @@ struct RenderArgs {
 int do_render(const RenderArgs& a) {
   try {
     RenderOptions o;
-    o.color = parse_color_by(a.color);
+    try {
+      o.color = parse_color_by(a.color);
+    } catch (const std::invalid_argument& e) {  // names the allowed colourings
+      throw InputError(e.what());
+    }
     o.width = a.width;
     o.height = a.height;
     o.velocity_max = a.vmax;
@@ -37,15 +42,8 @@ int do_render(const RenderArgs& a) {
     }
     std::printf("%s\n", render_run_frame(a.run_dir, a.last ? -1 : a.step, o, a.out).c_str());
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const RenderRequestError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

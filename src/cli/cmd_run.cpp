@@ -6,21 +6,9 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "run/run_command.hpp"
+#include "run/run.hpp"
 
 namespace chute {
-
-namespace fs = std::filesystem;
-
-std::string scenes_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& p : {exe.parent_path() / "../scenes", exe.parent_path() / "../share/chutelab/scenes"})
-      if (fs::exists(p / "quick.toml")) return fs::canonical(p).string();
-  }
-  return std::string(CHUTELAB_SOURCE_DIR) + "/scenes";
-}
 
 void add_run_commands(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "run/exit_codes.hpp"
 #include "studies/sweep/sweep_exec.hpp"
 #include "studies/sweep/sweep_plan.hpp"
 #include "studies/tradeoff/tradeoff_plan.hpp"
@@ -100,8 +101,7 @@ int run_tradeoff(TradeoffArgs a) {
   try {
     plan = plan_tradeoff(a.scene, a.o, "", false);  // the folder is known once the scene's name is
   } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s: %s\n", a.scene.c_str(), e.what());
-    return 2;
+    throw InputError(a.scene + ": " + e.what());
   }
   const std::string out = a.out.empty() ? "tradeoffs/" + plan.name : a.out;
   const bool warm = !plan.prepare.points.empty();
@@ -187,13 +187,11 @@ void add_tradeoff_command(CLI::App& app) {
   c->add_flag("--force", a->force, "Rerun every run from scratch, finished ones too");
   c->add_flag("--quiet,-q", a->quiet, "Only failures and the table");
   c->callback([a] {
-    int rc = 1;
     try {
-      rc = run_tradeoff(*a);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
+      std::exit(run_tradeoff(*a));
+    } catch (...) {  // a file the study itself could not write, ...
+      std::exit(report_failure(std::current_exception()));
     }
-    std::exit(rc);
   });
 }
 

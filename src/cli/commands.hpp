@@ -17,9 +17,4 @@ void add_live_command(CLI::App& app);   // live
 void add_sweep_command(CLI::App& app);  // sweep
 void add_tradeoff_command(CLI::App& app);  // tradeoff (cmd_tradeoff.cpp)
 
-// Folder of the ready scenes (next to the executable's source tree or installed).
-std::string scenes_dir();
-// Folder of the benchmark's LAMMPS/LIGGGHTS input templates (bench/).
-std::string bench_dir();
-
 }  // namespace chute

@@ -3,11 +3,14 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "run/run_checkpoints.hpp"
 #include "io/checkpoint.hpp"
+#include "io/lammps_data.hpp"
 #include "io/run_folder.hpp"
 #include "io/scene_error.hpp"
 #include "measure/health.hpp"
+#include "measure/run_table.hpp"
+#include "run/run_checkpoints.hpp"
+#include "run_render.hpp"
 
 namespace chute {
 
@@ -27,6 +30,14 @@ int report_failure(std::exception_ptr e) {
   } catch (const ResumeError& x) {
     return say("", x.what(), 2);
   } catch (const CheckpointError& x) {
+    return say("", x.what(), 2);
+  } catch (const InputError& x) {
+    return say("", x.what(), 2);
+  } catch (const LammpsDataError& x) {
+    return say("", x.what(), 2);
+  } catch (const RunTableError& x) {
+    return say("", x.what(), 2);
+  } catch (const RenderRequestError& x) {
     return say("", x.what(), 2);
   } catch (const std::exception& x) {
     return say("", x.what(), 1);

@@ -3,11 +3,20 @@
 // 2 bad input (scene, run folder, resume, checkpoint), 3 interrupted (returned by the drivers
 // themselves), 4 stopped by a health check.
 #include <exception>
+#include <stdexcept>
 
 namespace chute {
 
-// Prints "error: ..." for the exception on stderr and returns its exit code. Call from a catch
-// block: `catch (...) { return report_failure(std::current_exception()); }`.
+// Bad input a command finds itself (an option's value, a file of the wrong kind): exit code 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Prints "error: ..." for the exception on stderr and returns its exit code: 4 for a health
+// check's stop, 2 for bad input (InputError, SceneError, RunFolderError, ResumeError,
+// CheckpointError, LammpsDataError, RunTableError, RenderRequestError), 1 for anything else.
+// Every command calls it from its one catch block:
+// `catch (...) { return report_failure(std::current_exception()); }`.
 int report_failure(std::exception_ptr e);
 
 }  // namespace chute

@@ -20,7 +20,7 @@ namespace chute {
 namespace {
 
 // Kinetic energy per flowing grain (mgd) below which a run without a regime verdict counts as
-// arrested: the threshold of the stage judge in run_command.cpp.
+// arrested: the threshold of the stage judge in run/observers.cpp.
 constexpr double kArrestedKineticEnergy = 1e-5;
 
 // Summary keys the parameter columns already show, or that say nothing about the result.
