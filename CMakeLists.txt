@@ -83,12 +83,26 @@ if(RENDER_SOURCES)
 endif()
 
 # The drivers as a library the tests link too, main.cpp on top: the one run (src/run), the studies
-# (src/studies/*), the classroom (demo, live), the bench and the commands (src/cli).
+# (src/studies/*), the classroom (demo, live, serve), the bench and the commands (src/cli).
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/run/*.cpp src/studies/*/*.cpp src/classroom/*.cpp
   src/bench/*.cpp src/cli/*.cpp)
 list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
-add_library(chutelab_app STATIC ${APP_SOURCES})
-target_link_libraries(chutelab_app PUBLIC chutelab_core CLI11::CLI11)
+# The classroom page (src/classroom/page/) compiled into the binary: `serve` works offline and
+# never opens a file for a request.
+file(GLOB PAGE_ASSETS CONFIGURE_DEPENDS src/classroom/page/*)
+set(PAGE_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/page_assets.cpp)
+string(REPLACE ";" "|" PAGE_ASSETS_ARG "${PAGE_ASSETS}")  # one shell word
+add_custom_command(OUTPUT ${PAGE_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/generated
+  COMMAND ${CMAKE_COMMAND} "-DOUT=${PAGE_ASSETS_CPP}" "-DASSETS=${PAGE_ASSETS_ARG}" -P ${CMAKE_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${PAGE_ASSETS} ${CMAKE_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding the classroom page" VERBATIM)
+# HTTP for `serve`: Debian's cpp-httplib (a compiled library; its pkg-config flags set the
+# features it was built with, which change its classes' layout).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(chutelab_app STATIC ${APP_SOURCES} ${PAGE_ASSETS_CPP})
+target_link_libraries(chutelab_app PUBLIC chutelab_core CLI11::CLI11 PkgConfig::HTTPLIB)
 if(TARGET chutelab_render)
   target_link_libraries(chutelab_app PUBLIC chutelab_render)
 endif()

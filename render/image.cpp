@@ -9,6 +9,7 @@
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkRenderWindow.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
 #include "render_error.hpp"
@@ -32,14 +33,31 @@ RgbImage read_window(vtkRenderWindow* win) {
   return img;
 }
 
-void write_png(const RgbImage& img, const std::string& path) {
-  vtkNew<vtkImageData> data;
+namespace {
+vtkSmartPointer<vtkImageData> to_vtk(const RgbImage& img) {
+  auto data = vtkSmartPointer<vtkImageData>::New();
   data->SetDimensions(img.width, img.height, 1);
   data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
   auto* dst = static_cast<unsigned char*>(data->GetScalarPointer());
   const std::size_t row = std::size_t(img.width) * 3;
   for (int y = 0; y < img.height; ++y)  // VTK images start at the bottom too
     std::memcpy(dst + std::size_t(img.height - 1 - y) * row, &img.rgb[std::size_t(y) * row], row);
+  return data;
+}
+}  // namespace
+
+std::string encode_png(const RgbImage& img) {
+  vtkNew<vtkPNGWriter> w;
+  w->WriteToMemoryOn();
+  w->SetInputData(to_vtk(img));
+  w->Write();
+  vtkUnsignedCharArray* out = w->GetResult();
+  if (w->GetErrorCode() != 0 || !out) throw RenderError("cannot encode a PNG picture");
+  return std::string(reinterpret_cast<const char*>(out->GetPointer(0)), std::size_t(out->GetNumberOfTuples()));
+}
+
+void write_png(const RgbImage& img, const std::string& path) {
+  const auto data = to_vtk(img);
   const std::filesystem::path p(path);
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
   const std::string tmp = path + ".tmp.png";

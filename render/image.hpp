@@ -20,6 +20,8 @@ struct RgbImage {
 RgbImage read_window(vtkRenderWindow* win);
 // Through VTK's PNG writer; written to a temporary name, then renamed (no half files).
 void write_png(const RgbImage& img, const std::string& path);
+// The PNG file's bytes, in memory (what a web page is sent).
+std::string encode_png(const RgbImage& img);
 RgbImage read_png(const std::string& path);
 
 }  // namespace chute

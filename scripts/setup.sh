@@ -12,6 +12,8 @@ packages=(
   libosmesa6-dev ffmpeg
   zlib1g-dev  # CRC-32 of checkpoint seals (io/file_seal; also pulled in by libhdf5-dev)
   libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core  # off-screen rendering (render/)
+  libcpp-httplib-dev  # HTTP of `chutelab serve` (src/classroom/lesson_server)
+  chromium python3-websocket  # the browser test of the serve page (tests/browser/; skipped without chromium)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -113,23 +113,6 @@ TEST(DemoJudge, NonMonotonicOnlyBeyondTheErrorBars) {
   EXPECT_FALSE(t.rises);
 }
 
-TEST(DemoSampler, BlockErrorsOfKnownSeries) {
-  // Blocks of an alternating series have equal means: zero error; a ramp has a known drift.
-  std::vector<double> alt;
-  for (int i = 0; i < 80; ++i) alt.push_back(i % 2 ? 3.0 : 1.0);
-  BlockStat b = block_stat(alt, 8);
-  EXPECT_DOUBLE_EQ(b.mean, 2.0);
-  EXPECT_NEAR(b.err, 0.0, 1e-12);
-  EXPECT_EQ(b.blocks, 8);
-  std::vector<double> ramp;
-  for (int i = 0; i < 8; ++i) ramp.push_back(i);  // blocks of one: means 0..7
-  b = block_stat(ramp, 8);
-  EXPECT_DOUBLE_EQ(b.mean, 3.5);
-  EXPECT_NEAR(b.err, std::sqrt(6.0 / 8.0), 1e-12);  // sample variance of 0..7 is 6
-  EXPECT_NEAR(b.drift, (5.5 - 1.5) / 3.5, 1e-12);
-  EXPECT_TRUE(std::isnan(block_stat({1.0, 2.0}, 8).err));
-}
-
 TEST(DemoDriver, TinyDemoEndToEnd) {
   const fs::path d = fs::temp_directory_path() / ("chutelab-demo-" + std::to_string(::getpid()));
   fs::remove_all(d);

@@ -8,6 +8,7 @@
 
 #include "io/run_folder.hpp"
 #include "run/exit_codes.hpp"
+#include "run/observers.hpp"
 #include "run/run.hpp"
 
 namespace chute {
@@ -30,10 +31,10 @@ int probe_scene(const RunArgs& a, const ProbeOptions& o, nlohmann::json* summary
     const ChuteConfig& cfg = run.config();
     DemoSamplerOptions so;
     so.interval = std::max<std::int64_t>(1, std::llround(o.sample_interval / cfg.model.dt));
-    so.bin_width = o.bin_width;
     so.blocks = o.blocks;
     if (o.live_series) so.live_csv = run.dir() + "/series.live.csv";
-    DemoSampler sampler(so);
+    const ProfileOptions po = profile_options(run.scene(), cfg, so.interval);  // the profile module's bins
+    DemoSampler sampler(so, LayerEstimator(po.sampler, po.est));
     run.add(&sampler);
     const double cpu1 = thread_cpu_seconds();
     double cpu_run = 0;

@@ -16,7 +16,6 @@ namespace chute {
 
 struct ProbeOptions {
   double sample_interval = 0.5;  // sqrt(d/g) between samples
-  double bin_width = 0.5;        // d, depth bins of the local temperature
   int blocks = 8;                // blocks of the standard errors
   bool live_series = false;      // append each sample to DIR/series.live.csv while running
 };

@@ -4,151 +4,87 @@
 #include <fstream>
 #include <sstream>
 
-#include "classroom/live_session.hpp"
+#include "measure/regime.hpp"
 
 namespace chute {
 
-BlockStat block_stat(const std::vector<double>& v, int blocks) {
-  BlockStat r;
-  r.samples = v.size();
-  r.err = NAN;  // unknown until there are enough samples for the blocks
-  if (v.empty()) return r;
-  double sum = 0;
-  for (double x : v) sum += x;
-  r.mean = sum / double(v.size());
-  const std::size_t half = v.size() / 2;
-  if (half > 0) {
-    double a = 0, b = 0;
-    for (std::size_t i = 0; i < half; ++i) a += v[i];
-    for (std::size_t i = v.size() - half; i < v.size(); ++i) b += v[i];
-    r.drift = r.mean != 0 ? (b - a) / double(half) / r.mean : 0.0;
-  }
-  // Equal blocks over the latest samples (the oldest remainder is left out).
-  const std::size_t per = v.size() / std::size_t(std::max(1, blocks));
-  if (blocks < 2 || per == 0) return r;
-  const std::size_t first = v.size() - per * std::size_t(blocks);
-  std::vector<double> m(std::size_t(blocks), 0.0);
-  for (int k = 0; k < blocks; ++k) {
-    for (std::size_t i = 0; i < per; ++i) m[std::size_t(k)] += v[first + std::size_t(k) * per + i];
-    m[std::size_t(k)] /= double(per);
-  }
-  double mm = 0;
-  for (double x : m) mm += x;
-  mm /= blocks;
-  double var = 0;
-  for (double x : m) var += (x - mm) * (x - mm);
-  var /= double(blocks - 1);
-  r.err = std::sqrt(var / blocks);
-  r.blocks = blocks;
-  return r;
+namespace {
+const char* kHeader = "t,measuring,vx,T,Zc,chi,zeta,phi,H,ke\n";
+
+void csv_row(std::ostream& o, const DemoSample& d) {
+  o << d.t << ',' << int(d.measuring) << ',' << d.a.vx << ',' << d.a.T << ',' << d.a.Zc << ',' << d.a.chi << ','
+    << d.a.zeta << ',' << d.a.phi << ',' << d.a.H << ',' << d.ke << '\n';
 }
 
-DemoSample sample_flow(const Snapshot& s, double bin_width) {
-  const InstantAverages a = instant_averages(s);  // V_x, Z_c, chi and the whole-layer variance
-  DemoSample d;
-  d.t = s.time;
-  d.measuring = s.measuring;
-  d.vx = a.vx;
-  d.T_layer = a.T;
-  d.Zc = a.Zc;
-  d.chi = a.chi;
-  d.zeta = a.zeta;
-  // Local temperature: velocity fluctuations about the mean of each depth bin, so that the
-  // shear profile itself is not counted as agitation.
-  struct Bin { double m = 0; Vec3 p = Vec3::Zero(), p2 = Vec3::Zero(); };
-  std::vector<Bin> bins;
-  const Grains& g = s.grains;
-  double m_all = 0, ke = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (g.fixed[i]) continue;
-    const double z = g.x[i].z() - s.z_base;
-    const auto k = std::size_t(std::max(0.0, std::floor(z / bin_width)));
-    if (k > 100000) continue;  // a grain thrown absurdly high: not part of the layer
-    if (k >= bins.size()) bins.resize(k + 1);
-    Bin& b = bins[k];
-    b.m += g.m[i];
-    b.p += g.m[i] * g.v[i];
-    b.p2 += g.m[i] * g.v[i].cwiseProduct(g.v[i]);
-    m_all += g.m[i];
-    ke += 0.5 * g.m[i] * g.v[i].squaredNorm();
-    ++n;
-  }
-  double t_sum = 0;
-  for (const Bin& b : bins) {
-    if (b.m <= 0) continue;
-    const Vec3 mean = b.p / b.m;
-    t_sum += b.m * ((b.p2 / b.m) - mean.cwiseProduct(mean)).sum() / 3.0;
-  }
-  d.T = m_all > 0 ? t_sum / m_all : 0.0;
-  d.ke = n ? ke / double(n) : 0.0;
-  return d;
-}
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
+DemoSampler::DemoSampler(DemoSamplerOptions o, LayerEstimator est)
+    : opt_(std::move(o)), est_(std::move(est)), window_(est_, opt_.blocks, 1) {}
 
 void DemoSampler::observe(const Snapshot& s) {
   if (!s.contacts) return;  // Z_c and chi need a record step
-  series_.push_back(sample_flow(s, opt_.bin_width));
+  DemoSample d;
+  d.t = s.time;
+  d.measuring = s.measuring;
+  d.a = est_.instant(s);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.grains.size(); ++i) n += s.grains.fixed[i] ? 0 : 1;
+  d.ke = n ? kinetic_energy(s.grains) / double(n) : 0.0;
+  series_.push_back(d);
   if (!opt_.live_csv.empty()) {
     // A long run can be watched while it relaxes (the final series.csv replaces this file).
     std::ofstream f(opt_.live_csv, std::ios::app);
-    if (series_.size() == 1) f << "t,measuring,vx,T,T_layer,Zc,chi,zeta,ke\n";
-    const DemoSample& d = series_.back();
-    f << d.t << ',' << int(d.measuring) << ',' << d.vx << ',' << d.T << ',' << d.T_layer << ',' << d.Zc << ','
-      << d.chi << ',' << d.zeta << ',' << d.ke << '\n';
+    if (series_.size() == 1) f << kHeader;
+    csv_row(f, d);
   }
   if (s.measuring) {
+    window_.add(s);
     if (!have_first_) e_first_ = s.energy;
     have_first_ = true;
     e_last_ = s.energy;
   }
 }
 
-BlockStat DemoSampler::stat(double DemoSample::*field) const {
-  std::vector<double> v;
-  for (const auto& d : series_)
-    if (d.measuring) v.push_back(d.*field);
-  return block_stat(v, opt_.blocks);
-}
-
 std::string DemoSampler::series_csv() const {
   std::ostringstream o;
   o.precision(8);
-  o << "t,measuring,vx,T,T_layer,Zc,chi,zeta,ke\n";
-  for (const auto& d : series_)
-    o << d.t << ',' << int(d.measuring) << ',' << d.vx << ',' << d.T << ',' << d.T_layer << ',' << d.Zc << ','
-      << d.chi << ',' << d.zeta << ',' << d.ke << '\n';
+  o << kHeader;
+  for (const auto& d : series_) csv_row(o, d);
   return o.str();
 }
 
-void DemoSampler::finish(const Snapshot& s, nlohmann::json& sum) {
-  const std::pair<const char*, double DemoSample::*> fields[] = {
-      {"vx", &DemoSample::vx},   {"T", &DemoSample::T},     {"T_layer", &DemoSample::T_layer},
-      {"Zc", &DemoSample::Zc},   {"chi", &DemoSample::chi}, {"zeta", &DemoSample::zeta},
-      {"ke", &DemoSample::ke}};
-  nlohmann::json avg, err, drift;
-  std::size_t samples = 0;
-  double t0 = NAN, t1 = NAN;
+// Relative change between the measuring window's halves (by time): a steady flow's is within
+// a few standard errors.
+nlohmann::json DemoSampler::drifts() const {
+  std::vector<double> t, vx, T;
   for (const auto& d : series_)
     if (d.measuring) {
-      if (std::isnan(t0)) t0 = d.t;
-      t1 = d.t;
+      t.push_back(d.t);
+      vx.push_back(d.a.vx);
+      T.push_back(d.a.T);
     }
-  for (const auto& [name, f] : fields) {
-    const BlockStat b = stat(f);
-    avg[name] = b.mean;
-    err[name] = b.err;
-    drift[name] = b.drift;
-    samples = b.samples;
-  }
+  if (t.empty()) return nullptr;
+  const Drift dv = halves_drift(t, T, vx, t.front(), t.back(), 0.0);
+  return {{"vx", num(dv.vx)}, {"T", num(dv.ke)}};
+}
+
+void DemoSampler::finish(const Snapshot& s, nlohmann::json& sum) {
+  const LayerWindow::Result r = window_.result();
+  const auto fields = [](const LayerAverages& a) {
+    return nlohmann::json{{"vx", num(a.vx)}, {"T", num(a.T)}, {"Zc", num(a.Zc)}, {"chi", num(a.chi)},
+                          {"zeta", num(a.zeta)}, {"phi", num(a.phi)}};
+  };
   nlohmann::json& out = sum["demo_sampler"];
-  out["averages"] = avg;
-  out["averages_err"] = err;
-  out["averages_drift"] = drift;
-  out["definition"] = "whole flowing layer, mass-weighted; T about each depth bin's mean (src/classroom/demo_sampler.cpp)";
-  out["averaging_window"] = {{"t_start", std::isnan(t0) ? nlohmann::json(nullptr) : nlohmann::json(t0)},
-                             {"t_end", std::isnan(t1) ? nlohmann::json(nullptr) : nlohmann::json(t1)},
-                             {"samples", samples},
-                             {"blocks", opt_.blocks}};
+  out["averages"] = fields(r.value);
+  out["averages_err"] = fields(r.error);
+  out["averages_drift"] = drifts();
+  out["definition"] = "profile module's depth averages (Eq. (1) per depth bin) pooled over the measuring stages, "
+                      "block-jackknife errors (src/measure/layer_averages.cpp)";
+  out["averaging_window"] = {{"t_start", r.samples ? num(r.t_start) : nlohmann::json(nullptr)},
+                             {"t_end", r.samples ? num(r.t_end) : nlohmann::json(nullptr)},
+                             {"samples", r.samples},
+                             {"blocks", r.blocks}};
   if (have_first_) {
     const double sl = e_last_.diss_sliding - e_first_.diss_sliding;
     const double no = e_last_.diss_normal - e_first_.diss_normal;
@@ -162,6 +98,7 @@ void DemoSampler::finish(const Snapshot& s, nlohmann::json& sum) {
                                  {"normal_share", tot > 0 ? no / tot : 0.0},
                                  {"unit", "energy dissipated over the averaging window, m g d"}};
   }
+  (void)s;
 }
 
 }  // namespace chute

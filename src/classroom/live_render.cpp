@@ -1,11 +1,12 @@
 // The live mode's frame renderer: render/'s off-screen grain pictures, one renderer per
-// colouring (each keeps its camera, so the live picture does not jump). Without OpenGL the
-// live mode still runs; frames then carry no image (live.json and live.html are still written).
+// colouring (each keeps its camera, so the live picture does not jump), encoded as PNG bytes.
+// Without OpenGL the live mode still runs; frames then carry no image (live.json and the
+// page's numbers and charts still update).
 #include <cstdio>
 #include <map>
 #include <memory>
 
-#include "classroom/live_session.hpp"
+#include "classroom/live_setup.hpp"
 #include "grain_dataset.hpp"
 #include "grain_renderer.hpp"
 #include "image.hpp"
@@ -17,25 +18,23 @@ FrameRenderer live_frame_renderer() {
     std::map<std::string, std::unique_ptr<GrainRenderer>> by_color;
   };
   auto rs = std::make_shared<Renderers>();
-  try {
+  const auto options = [](const std::string& color) {
     RenderOptions o;
     o.width = 1280;
     o.height = 960;
-    rs->by_color["sliding"] = std::make_unique<GrainRenderer>(o);  // fails here if there is no OpenGL
+    o.color = parse_color_by(color);
+    return o;
+  };
+  try {
+    rs->by_color["sliding"] = std::make_unique<GrainRenderer>(options("sliding"));  // fails here without OpenGL
   } catch (const std::exception& e) {
     std::fprintf(stderr, "live: no pictures (%s)\n", e.what());
     return {};
   }
-  return [rs](const Snapshot& s, const std::string& color, const std::string& png) {
+  return [rs, options](const Snapshot& s, const std::string& color) {
     auto& r = rs->by_color[color];
-    if (!r) {
-      RenderOptions o;
-      o.width = 1280;
-      o.height = 960;
-      o.color = parse_color_by(color);
-      r = std::make_unique<GrainRenderer>(o);
-    }
-    write_png(r->render(grains_dataset(s, 0.0)), png);  // H unknown here: left out of the title
+    if (!r) r = std::make_unique<GrainRenderer>(options(color));
+    return encode_png(r->render(grains_dataset(s, 0.0)));  // H unknown here: left out of the title
   };
 }
 

@@ -1,70 +1,106 @@
 #pragma once
-// Live mode: a flow that runs until told to stop, steered from standard input (set mu/theta/e_n,
-// colour, snapshot, pause, resume, quit), writing DIR/live.png, DIR/live.json and DIR/live.html
-// each frame and logging every command with its simulated time so a lesson can be replayed.
+// Live mode: a flow that runs until told to stop, steered by commands (set mu/theta/e_n, colour,
+// snapshot, pause, resume, reset, quit) from standard input, a replayed commands.log or the web
+// page of `chutelab serve` (through the inbox), writing DIR/live.png, DIR/live.json and
+// DIR/live.html each frame and logging every command with its simulated time so a lesson can
+// be replayed. Its numbers are the profile module's depth averages (measure/layer_averages).
+#include <atomic>
+#include <cstdint>
 #include <deque>
 #include <functional>
-#include <optional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "classroom/lesson_record.hpp"
+#include "classroom/live_commands.hpp"
 #include "engine/engine.hpp"
+#include "measure/layer_averages.hpp"
 
 namespace chute {
 
-struct LiveCommand {
-  enum Kind { SetMu, SetTheta, SetEn, Color, Snapshot, Pause, Resume, Quit, Help } kind;
-  double value = 0;        // for set
-  std::string text;        // colour name
+// One frame as the page is sent it: the picture's PNG bytes and the state as JSON text,
+// both made once by the simulation thread, however many clients read them.
+struct LiveFrame {
+  std::uint64_t version = 0;
+  std::string png, json;
 };
 
-// Parses one line; on error returns nullopt and sets *error to a one-line message.
-std::optional<LiveCommand> parse_live_command(const std::string& line, std::string* error);
-std::string live_help();
+// The latest frame, shared between the simulation thread and the server's threads.
+class LiveView {
+ public:
+  void publish(std::shared_ptr<const LiveFrame> f);
+  std::shared_ptr<const LiveFrame> latest() const;
 
-// Depth-averaged state of the flowing layer at one instant (contacts from a record step).
-struct InstantAverages {
-  double t = 0, vx = 0, T = 0, Zc = 0, chi = 0, zeta = 0, mu = 0, theta = 0, e_n = 0;
+ private:
+  mutable std::mutex m_;
+  std::shared_ptr<const LiveFrame> f_;
 };
-InstantAverages instant_averages(const Snapshot& s);
 
-// Renders one frame to a PNG path (supplied by render/ through the app).
-using FrameRenderer = std::function<void(const Snapshot& s, const std::string& color, const std::string& png)>;
+// Renders one frame as PNG bytes ("" = no picture; render/ supplies it through the app).
+using FrameRenderer = std::function<std::string(const Snapshot& s, const std::string& color)>;
+// The engine back at the lesson's start (grains and parameters), its clock where `now` is.
+using EngineReset = std::function<std::unique_ptr<Engine>(const Engine& now)>;
 
 struct LiveOptions {
   std::string dir;
   double frame_interval = 1.0;  // simulated time between frames
   double duration = 0.0;        // stop after this simulated time (0 = until quit)
   std::size_t window = 20;      // frames in the rolling averages
+  std::size_t chart_frames = 5; // frames pooled in each point of the charts
   std::string color = "sliding";
   std::string replay;           // a commands.log to replay instead of (or before) stdin
   bool read_stdin = true;
+  bool static_page = true;      // write live.html (the page that needs no server)
 };
 
 class LiveSession {
  public:
-  LiveSession(Engine& e, LiveOptions opt, FrameRenderer render);
+  // e is the Run's engine; after a reset the session runs one of its own.
+  LiveSession(Engine& e, LiveOptions opt, FrameRenderer render, LayerEstimator est,
+              ParadoxOptions paradox, EngineReset reset = {});
   // Runs until quit (or end of duration). Returns the exit code.
   int run();
   // Applies one command line now (echo + log). Public for tests and replay.
-  bool apply(const std::string& line);
+  bool apply(const std::string& line, const std::string& source = "stdin");
+
+  CommandInbox& inbox() { return inbox_; }
+  const LiveView& view() const { return view_; }
+  const Engine& engine() const { return *e_; }
+  // Steps per wall second over the session's running (unpaused) time, frames included.
+  double step_rate() const;
 
  private:
   void frame();
-  void render_live_png(const Snapshot& s);
-  void write_outputs(const Snapshot& s, const InstantAverages& a);
-  void echo(const std::string& msg);
+  void execute(const LiveCommand& c);
+  void read_stdin(bool* open, std::string* pending);
+  nlohmann::json state_json(const Snapshot& s, const LayerAverages& now) const;
+  void write_static_page(const Snapshot& s, const LayerAverages& now, const LayerAverages& mean) const;
+  void echo(const std::string& msg) const;
 
-  Engine& e_;
+  Engine* e_;                     // the engine now running
+  std::unique_ptr<Engine> owned_; // after a reset: the engine back at the lesson's start
   LiveOptions opt_;
   FrameRenderer render_;
-  std::deque<InstantAverages> window_;
+  LayerEstimator est_;
+  EngineReset reset_;
+  LessonRecord lesson_;
+  LayerRolling rolling_;               // the last `window` frames pooled: the table's averages
+  LayerRolling chart_;                 // the last few frames pooled: the charts' points
+  LayerAverages mean_;
+  std::deque<LayerAverages> window_;   // the last `window` frames' own values (live.json history)
+  CommandInbox inbox_;
+  LiveView view_;
+  std::uint64_t version_ = 0;
   bool paused_ = false, quit_ = false;
   int snapshots_ = 0;
   std::vector<std::pair<double, std::string>> script_;  // replayed commands (time, line)
   std::size_t script_pos_ = 0;
+  std::int64_t run_steps_ = 0;
+  double run_wall_s_ = 0;
 };
 
 }  // namespace chute

@@ -14,6 +14,7 @@ void add_plot_command(CLI::App& app);     // plot
 void add_convert_command(CLI::App& app);  // convert (cmd_convert.cpp)
 void add_bench_commands(CLI::App& app);   // bench, bench-worker (cmd_bench.cpp)
 void add_live_command(CLI::App& app);   // live
+void add_serve_command(CLI::App& app);  // serve (the classroom's web page)
 void add_sweep_command(CLI::App& app);  // sweep
 void add_tradeoff_command(CLI::App& app);  // tradeoff (cmd_tradeoff.cpp)
 

@@ -15,7 +15,8 @@ namespace {
 // is loaded, so when it is unset the process starts itself again with it set to passive.
 void passive_omp_wait_for_classroom_commands(int argc, char** argv) {
   if (argc < 2 || std::getenv("OMP_WAIT_POLICY")) return;
-  if (std::strcmp(argv[1], "demo") != 0 && std::strcmp(argv[1], "live") != 0) return;
+  if (std::strcmp(argv[1], "demo") != 0 && std::strcmp(argv[1], "live") != 0 &&
+      std::strcmp(argv[1], "serve") != 0) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 0);
   ::execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
 }
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   chute::add_convert_command(app);
   chute::add_bench_commands(app);
   chute::add_live_command(app);
+  chute::add_serve_command(app);
   chute::add_demo_commands(app);
   chute::add_sweep_command(app);
   chute::add_tradeoff_command(app);

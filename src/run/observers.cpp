@@ -10,7 +10,6 @@
 
 namespace chute {
 
-namespace {
 // ---- profiles, time series, regime (src/measure) ----
 RegimeParams regime_params(const Scene& s) {
   RegimeParams p;
@@ -51,6 +50,7 @@ ProfileOptions profile_options(const Scene& s, const ChuteConfig& cfg, std::int6
   return o;
 }
 
+namespace {
 std::int64_t steps_for(double time_units, double dt) {
   return std::max<std::int64_t>(1, std::llround(time_units / dt));
 }

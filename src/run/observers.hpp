@@ -8,8 +8,14 @@
 #include "chute/chute_config.hpp"
 #include "io/scene.hpp"
 #include "measure/observer.hpp"
+#include "measure/profile_observer.hpp"
 
 namespace chute {
+
+// The profile module's settings from the scene's profiles.* keys (sampled every `interval` steps),
+// and the regime judge's from regime.*: also what live mode's depth averages use.
+ProfileOptions profile_options(const Scene& s, const ChuteConfig& cfg, std::int64_t interval);
+RegimeParams regime_params(const Scene& s);
 
 std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const ChuteConfig& cfg,
                                                       const std::string& run_dir);

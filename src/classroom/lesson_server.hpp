@@ -1,0 +1,56 @@
+#pragma once
+// The classroom's web server (`chutelab serve`): one page, its scripts and styles from memory
+// (compiled into the binary: no file is ever named by a request), the latest frame's picture
+// and state, and commands that go through the same validation as standard input.
+//
+// Bounds: bodies of at most max_body bytes, a token bucket of requests per client address and
+// one of commands for the whole class, a fixed pool of worker threads with a bounded queue (a
+// burst waits in the kernel's backlog instead of growing memory), short read/write timeouts.
+// Bound to the loopback by default; any other address needs the token printed in the URL, and
+// on the loopback the Host header must name the loopback (no DNS-rebinding from a web site).
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "classroom/live_session.hpp"
+#include "classroom/live_commands.hpp"
+
+namespace chute {
+
+struct ServeOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8080;                 // 0 = any free port (tests)
+  std::string token;               // "" = none asked (loopback only)
+  std::size_t max_body = 512;      // bytes of a command request
+  double requests_per_s = 100;     // per client address, sustained
+  double request_burst = 200;
+  double commands_per_s = 5;       // for the whole class
+  double command_burst = 20;
+  int threads = 4;                 // worker threads
+  std::size_t queue = 64;          // accepted connections waiting for a worker
+};
+
+bool is_loopback(const std::string& bind);
+// 32 hex digits from the system's random source.
+std::string make_token();
+
+class LessonServer {
+ public:
+  LessonServer(const LiveView& view, CommandInbox& inbox, ServeOptions opt);
+  ~LessonServer();
+  LessonServer(const LessonServer&) = delete;
+  LessonServer& operator=(const LessonServer&) = delete;
+
+  // Binds (std::runtime_error naming the address and port when it cannot) and serves in a
+  // thread of its own until stop().
+  void start();
+  void stop();
+  int port() const;
+  std::string url() const;  // what to open, token included
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace chute

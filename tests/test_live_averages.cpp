@@ -1,0 +1,135 @@
+// The live mode's numbers are the profile module's: the same depth bins, Eq. (1) per bin, the
+// same depth average, on the same snapshots; and a window of them gives the profile module's
+// time average with its block-jackknife errors (the paradox panel, the demo probe).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "run/configure.hpp"
+#include "classroom/live_session.hpp"
+#include "run/observers.hpp"
+#include "measure/layer_averages.hpp"
+#include "measure/profile_observer.hpp"
+#include "measure_runs.hpp"
+
+namespace fs = std::filesystem;
+using namespace chute;
+using namespace chute::testing;
+
+namespace {
+struct SteadyFlow {
+  Scene scene;
+  ChuteConfig cfg;
+  std::unique_ptr<Engine> engine;
+  ProfileOptions po;
+};
+
+// The shared steady flow at θ = 28°, continued from its final state.
+SteadyFlow steady_flow() {
+  SteadyFlow f;
+  const std::string run = steady_flow_run();
+  if (run.empty()) return f;
+  f.scene = Scene::from_file(run + "/scene.toml", {"initial_state=\"" + run + "/final_state.h5\""});
+  f.cfg = chute_config(f.scene);
+  InitialState init = prepare_initial_state(f.scene, f.cfg, 1, [](const std::string&) {});
+  f.engine = make_engine(init, f.cfg, 1);
+  f.engine->set_theta(28.0);
+  f.po = profile_options(f.scene, f.cfg, 1);
+  return f;
+}
+
+// Velocity variance of all flowing grains about their common mean: what live reported as ⟨T⟩
+// before, shear profile included.
+double whole_layer_variance(const Grains& g) {
+  double m = 0;
+  Vec3 p = Vec3::Zero(), p2 = Vec3::Zero();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.fixed[i]) continue;
+    m += g.m[i];
+    p += g.m[i] * g.v[i];
+    p2 += g.m[i] * g.v[i].cwiseProduct(g.v[i]);
+  }
+  const Vec3 mean = p / m;
+  return ((p2 / m) - mean.cwiseProduct(mean)).sum() / 3.0;
+}
+}  // namespace
+
+TEST(LiveAverages, LiveReportsTheProfileModulesNumbersOfTheSameSnapshot) {
+  SteadyFlow f = steady_flow();
+  ASSERT_TRUE(f.engine) << "the shared steady-flow run failed";
+  const std::string dir = temp_dir("live-averages");
+  LiveOptions lo;
+  lo.dir = dir;
+  lo.frame_interval = 0.5;
+  lo.duration = 3.0;
+  lo.read_stdin = false;
+  lo.static_page = false;
+  LiveSession session(*f.engine, lo, {}, LayerEstimator(f.po.sampler, f.po.est), ParadoxOptions{});
+  ASSERT_EQ(session.run(), 0);
+  const auto j = read_json(dir + "/live.json");
+  // The last frame is the engine's last (recorded) step: give that snapshot to the profile module.
+  Snapshot s = session.engine().snapshot("live");
+  s.measuring = true;
+  ProfileObserver profiles(f.po, nullptr);
+  profiles.observe(s);
+  const Derived d = profiles.report().value.der;
+  ASSERT_TRUE(std::isfinite(d.T) && d.T > 0);
+  EXPECT_DOUBLE_EQ(j["t"].get<double>(), s.time);
+  EXPECT_NEAR(j["now"]["T"].get<double>(), d.T, 1e-12 * d.T);
+  EXPECT_NEAR(j["now"]["vx"].get<double>(), d.vx, 1e-12 * std::fabs(d.vx));
+  EXPECT_NEAR(j["now"]["Zc"].get<double>(), d.Zc, 1e-12 * d.Zc);
+  EXPECT_NEAR(j["now"]["chi"].get<double>(), d.chi, 1e-12 * d.chi);
+  // The shear profile is not agitation: the old whole-layer variance is many times larger.
+  EXPECT_GT(whole_layer_variance(s.grains), 3.0 * d.T);
+}
+
+TEST(LiveAverages, AWindowOfSnapshotsIsTheProfileModulesAverageWithItsErrors) {
+  SteadyFlow f = steady_flow();
+  ASSERT_TRUE(f.engine) << "the shared steady-flow run failed";
+  const LayerEstimator est(f.po.sampler, f.po.est);
+  LayerWindow window(est, f.po.blocks, 2);
+  ProfileOptions po = f.po;
+  po.block_samples = 2;
+  ProfileObserver profiles(po, nullptr);
+  double mean_instant_T = 0;
+  const int n = 40;
+  for (int k = 0; k < n; ++k) {
+    f.engine->advance(40);
+    f.engine->advance_recording();
+    Snapshot s = f.engine->snapshot("measure");
+    s.measuring = true;
+    profiles.observe(s);
+    window.add(s);
+    mean_instant_T += est.instant(s).T / n;
+  }
+  const ProfileReport rep = profiles.report();
+  const LayerWindow::Result r = window.result();
+  EXPECT_EQ(r.samples, n);
+  EXPECT_EQ(r.blocks, rep.blocks);
+  EXPECT_NEAR(r.value.T, rep.value.der.T, 1e-12 * rep.value.der.T);
+  EXPECT_NEAR(r.value.vx, rep.value.der.vx, 1e-12 * rep.value.der.vx);
+  EXPECT_NEAR(r.value.chi, rep.value.der.chi, 1e-12 * rep.value.der.chi);
+  EXPECT_NEAR(r.error.T, rep.error.der.T, 1e-9 * rep.error.der.T);
+  EXPECT_NEAR(r.error.vx, rep.error.der.vx, 1e-9 * rep.error.der.vx);
+  EXPECT_GT(r.error.T, 0.0);
+  // A moving window pools like the profile module: over the last 8 snapshots it is the
+  // profile module given just those (one snapshot's bins hold few grains, so its own T is
+  // biased low: here the mean of the 40 instants is below the pooled T).
+  EXPECT_LT(mean_instant_T, r.value.T);
+  LayerRolling rolling(est, 8);
+  ProfileObserver last8(po, nullptr);
+  LayerAverages pooled;
+  for (int k = 0; k < 12; ++k) {
+    f.engine->advance(40);
+    f.engine->advance_recording();
+    Snapshot s = f.engine->snapshot("measure");
+    s.measuring = true;
+    pooled = rolling.add(s);
+    if (k >= 4) last8.observe(s);
+  }
+  const Derived d8 = last8.report().value.der;
+  EXPECT_EQ(rolling.size(), 8u);
+  EXPECT_NEAR(pooled.T, d8.T, 1e-12 * d8.T);
+  EXPECT_NEAR(pooled.chi, d8.chi, 1e-12 * d8.chi);
+}
