@@ -69,6 +69,11 @@ void y_range(const Panel& p, double& lo, double& hi) {
 void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
   style_axis(chart->GetAxis(vtkAxis::BOTTOM), p.x_title, fs);
   style_axis(chart->GetAxis(vtkAxis::LEFT), p.y_title, fs);
+  if (!p.x_ticks.empty()) {
+    vtkNew<vtkDoubleArray> ticks;
+    for (double x : p.x_ticks) ticks->InsertNextValue(x);
+    chart->GetAxis(vtkAxis::BOTTOM)->SetCustomTickPositions(ticks);
+  }
   bool any = false;
   for (const auto& c : p.curves)
     for (std::size_t k = 0; k < c.x.size(); ++k) any = any || finite_point(c, k);
@@ -126,7 +131,7 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
       pts->SetInputData(t, "x", "y");
       pts->SetColor(c.colour[0], c.colour[1], c.colour[2], 255);
       pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
-      pts->SetMarkerSize(std::max(6.0f, fs * 0.6f));
+      pts->SetMarkerSize(c.marker > 0 ? c.marker : std::max(6.0f, fs * 0.6f));
       pts->SetLabel(c.label);
       pts->SetLegendVisibility(!c.label.empty());
     }
@@ -139,15 +144,21 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
     for (std::size_t k = 0; k < c.x.size(); ++k)
       if (finite_point(c, k)) xlo = std::min(xlo, c.x[k]), xhi = std::max(xhi, c.x[k]);
   }
+  const bool bounded = std::isfinite(p.y_floor) || std::isfinite(p.y_ceiling);
+  if ((markers && xlo < xhi) || bounded) {
+    vtkAxis* y = chart->GetAxis(vtkAxis::LEFT);
+    const double my = 0.06 * (yhi - ylo);
+    double y0 = ylo - my, y1 = yhi + my;
+    if (std::isfinite(p.y_floor)) y0 = std::max(y0, p.y_floor);
+    if (std::isfinite(p.y_ceiling)) y1 = std::min(y1, p.y_ceiling);
+    y->SetBehavior(vtkAxis::FIXED);
+    y->SetRange(y0, y1);
+  }
   if (markers && xlo < xhi) {
     vtkAxis* x = chart->GetAxis(vtkAxis::BOTTOM);
     const double m = 0.04 * (xhi - xlo);
     x->SetBehavior(vtkAxis::FIXED);
     x->SetRange(xlo - m, xhi + m);
-    vtkAxis* y = chart->GetAxis(vtkAxis::LEFT);
-    const double my = 0.06 * (yhi - ylo);
-    y->SetBehavior(vtkAxis::FIXED);
-    y->SetRange(ylo - my, yhi + my);
   }
   if (p.legend) {
     chart->SetShowLegend(true);
@@ -165,7 +176,7 @@ RgbImage render_figure(const Figure& f) {
   vtkNew<vtkRenderer> ren;
   ren->SetBackground(1, 1, 1);
   win->AddRenderer(ren);
-  const int fs = std::max(10, f.height / 60);
+  const int fs = f.font_px > 0 ? f.font_px : std::max(10, f.height / 60);
   const int lines = f.title.empty() ? 0 : 1 + int(std::count(f.title.begin(), f.title.end(), '\n'));
   const int title_px = lines * int(1.6 * (fs + 4)) + (lines ? fs : 0);
 

@@ -2,6 +2,7 @@
 // Figures of line plots in panels, drawn with VTK's chart classes (vtkChartXY in a
 // vtkChartMatrix) on the off-screen context: the plotting layer of profiles, time series,
 // sweep overlays and parameter panels.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct Curve {
   Rgb colour{0, 0, 0};
   bool line = true, points = false;
   float width = 2.0f;
+  float marker = 0.0f;          // marker size in pixels (0 = from the font size)
   std::vector<double> lo, hi;   // optional shaded band (same x), e.g. y ± error
 };
 
@@ -30,6 +32,9 @@ struct Panel {
   std::vector<Span> spans;
   bool legend = false;
   std::string empty_note;  // shown in the title when the panel has no data
+  // The y axis never reaches beyond these (e.g. [0, 1] for a fraction); NaN = no bound.
+  double y_floor = NAN, y_ceiling = NAN;
+  std::vector<double> x_ticks;  // where the x axis has its ticks (empty = VTK's choice)
 };
 
 struct Figure {
@@ -37,6 +42,7 @@ struct Figure {
   int columns = 1;          // panels fill rows left to right, top to bottom
   std::vector<Panel> panels;
   int width = 1600, height = 1000;
+  int font_px = 0;          // axis labels (titles a few pixels larger); 0 = height / 60
 };
 
 RgbImage render_figure(const Figure& f);

@@ -28,6 +28,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include "annotation.hpp"
 #include "grain_dataset.hpp"
 #include "occlusion.hpp"
 #include "offscreen_gl.hpp"
@@ -99,6 +100,18 @@ const char* to_string(ColorBy c) {
   return "?";
 }
 
+std::array<std::string, 4> sliding_legend_labels(const std::array<double, 3>* shares) {
+  std::array<std::string, 4> l = {"sliding", "sticking", "no contact", "base grain"};
+  if (shares)
+    for (int k = 0; k < 3; ++k) {
+      char b[32];
+      std::snprintf(b, sizeof b, "  %.0f %%", 100.0 * (*shares)[k]);
+      l[k] += b;
+    }
+  for (auto& x : l) x = "  " + x;
+  return l;
+}
+
 std::string frame_title(double theta_deg, double mu, double k_n, double h, double t) {
   char buf[256];
   std::string hs;
@@ -126,6 +139,12 @@ struct GrainRenderer::Impl {
   vtkNew<vtkLookupTable> lut;
   bool camera_set = false;
   double view_height = 1.0;  // world units spanned by the window's height
+  double camera_theta = 0.0; // slope the camera was tilted for
+  int coordination_levels = 0;  // top of the coordination bar now
+  std::array<double, 3> shares{0, 0, 0};
+
+  int title_px() const { return std::max(14, int(std::lround(0.042 * opt.height))); }
+  int legend_px() const { return std::max(12, int(std::lround(0.034 * opt.height))); }
 
   explicit Impl(const RenderOptions& o) : opt(o) {
     if (opt.width < 16 || opt.height < 16) throw RenderError("picture size must be at least 16 x 16 pixels");
@@ -145,20 +164,19 @@ struct GrainRenderer::Impl {
     actor->SetMapper(mapper);
     ren->AddActor(actor);
     if (opt.annotate) {
-      style_text(title->GetTextProperty(), std::max(12, opt.height / 42));
+      style_text(title->GetTextProperty(), title_px());
       title->GetTextProperty()->SetJustificationToLeft();
       title->GetTextProperty()->SetVerticalJustificationToTop();
       title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
       title->GetPositionCoordinate()->SetValue(0.02, 0.975);
       ren->AddActor2D(title);
       setup_legend();
-      if (legend_is_box) ren->AddActor2D(legend);
-      else ren->AddActor2D(bar);
+      if (opt.legend) ren->AddActor2D(legend_is_box ? static_cast<vtkProp*>(legend.GetPointer()) : bar.GetPointer());
     }
   }
 
   void setup_legend() {
-    const int fs = std::max(10, opt.height / 55);
+    const int fs = legend_px();
     bar->SetLookupTable(lut);
     bar->SetOrientationToVertical();
     bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
@@ -175,7 +193,7 @@ struct GrainRenderer::Impl {
       case ColorBy::Sliding: {
         // A legend of the four states, sliding on top, drawn as filled discs.
         const Rgb cs[4] = {kColourSliding, kColourSticking, kColourNoContact, kColourBase};
-        const char* names[4] = {"  ≥ 1 sliding contact", "  sticking contacts only", "  no contact", "  base grain"};
+        const auto names = sliding_legend_labels(nullptr);
         legend->SetNumberOfEntries(4);
         // Icons only; VTK insists on a symbol too, so give it one point and no cells (invisible).
         vtkNew<vtkPolyData> no_symbol;
@@ -184,7 +202,7 @@ struct GrainRenderer::Impl {
         no_symbol->SetPoints(one);
         for (int k = 0; k < 4; ++k) {
           double black[3] = {0, 0, 0};  // the entry colour is the text's; the icon keeps its own
-          legend->SetEntry(k, no_symbol, disc_icon(cs[k]), names[k], black);
+          legend->SetEntry(k, no_symbol, disc_icon(cs[k]), names[k].c_str(), black);
         }
         style_text(legend->GetEntryTextProperty(), fs);
         legend->BorderOff();
@@ -195,20 +213,8 @@ struct GrainRenderer::Impl {
         break;
       }
       case ColorBy::Coordination: {
-        const int n = std::max(1, opt.coordination_max) + 1;
-        lut->SetNumberOfTableValues(n);
-        lut->SetTableRange(-0.5, n - 0.5);
-        for (int k = 0; k < n; ++k) {
-          const Rgb c = viridis(double(k) / (n - 1));
-          lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
-        }
-        lut->Build();
-        vtkNew<vtkDoubleArray> ticks;
-        for (int k = 0; k < n; ++k) ticks->InsertNextValue(k);
-        bar->SetCustomLabels(ticks);
-        bar->UseCustomLabelsOn();
-        bar->SetLabelFormat("%.0f");
-        bar->SetTitle("Z (contacts)");
+        set_coordination_levels(opt.coordination_max > 0 ? opt.coordination_max : 6);
+        bar->SetTitle("contacts\nper grain");
         bar->DrawAnnotationsOff();
         break;
       }
@@ -229,20 +235,44 @@ struct GrainRenderer::Impl {
     }
   }
 
+  // The discrete coordination bar 0 … top (a frame's largest count, so the colours span the data).
+  void set_coordination_levels(int top) {
+    top = std::max(1, top);
+    if (top == coordination_levels) return;
+    coordination_levels = top;
+    const int n = top + 1;
+    lut->SetNumberOfTableValues(n);
+    lut->SetTableRange(-0.5, n - 0.5);
+    for (int k = 0; k < n; ++k) {
+      const Rgb c = viridis(double(k) / (n - 1));
+      lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+    }
+    lut->Build();
+    vtkNew<vtkDoubleArray> ticks;
+    for (int k = 0; k < n; ++k) ticks->InsertNextValue(k);
+    bar->SetCustomLabels(ticks);
+    bar->UseCustomLabelsOn();
+    bar->SetLabelFormat("%.0f");
+  }
+
   // Fits the parallel-projection camera to the grains' bounds inside the layout.
-  void fit_camera(const double b[6]) {
+  void fit_camera(const double b[6], double theta_deg) {
     vtkCamera* cam = ren->GetActiveCamera();
     cam->ParallelProjectionOn();
     const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
-    // From the front (−y), a little to the left and above: the flow runs left to right.
-    double dir[3] = {-0.42, -1.0, 0.50};
+    // From the front (−y), a little to the left and above: the flow runs left to right. With
+    // tilt, "above" and "up" are the lab's (the chute frame's x and z turned by θ about y), and
+    // the view is lower, so the base is seen as a line sloping down by θ.
+    const double th = opt.tilt ? theta_deg * M_PI / 180.0 : 0.0;
+    const double side = opt.tilt ? -0.25 : -0.42, above = opt.tilt ? 0.22 : 0.50;
+    double dir[3] = {side * std::cos(th) - above * std::sin(th), -1.0, side * std::sin(th) + above * std::cos(th)};
     const double dn = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
     const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
                                   (b[5] - b[4]) * (b[5] - b[4]));
     const double dist = 2.0 * diag + 10.0;
     cam->SetFocalPoint(c);
     cam->SetPosition(c[0] + dist * dir[0] / dn, c[1] + dist * dir[1] / dn, c[2] + dist * dir[2] / dn);
-    cam->SetViewUp(0, 0, 1);
+    cam->SetViewUp(-std::sin(th), 0, std::cos(th));
     cam->OrthogonalizeViewUp();
     // Extents of the bounding box on the camera's right and up axes.
     double up[3], fwd[3], right[3];
@@ -279,52 +309,44 @@ struct GrainRenderer::Impl {
     cam->SetPosition(pos);
     ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
     camera_set = true;
+    camera_theta = theta_deg;
   }
 
-  RgbImage render(vtkUnstructuredGrid* g) {
-    vtkPointData* pd = g->GetPointData();
-    const vtkIdType n = g->GetNumberOfPoints();
-    vtkDataArray* radius = need(pd, "radius");
+  // Colours per grain, and the flowing grains' shares of the sliding states.
+  std::vector<Rgb> colours(vtkPointData* pd, vtkIdType n) {
     vtkDataArray* fixed = need(pd, "fixed");
-    std::vector<double> xyz(3 * n), rad(n);
-    double b[6] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-    for (vtkIdType k = 0; k < n; ++k) {
-      g->GetPoint(k, &xyz[3 * k]);
-      rad[k] = radius->GetTuple1(k);
-      for (int i = 0; i < 3; ++i) {
-        b[2 * i] = std::min(b[2 * i], xyz[3 * k + i] - rad[k]);
-        b[2 * i + 1] = std::max(b[2 * i + 1], xyz[3 * k + i] + rad[k]);
-      }
-    }
-    if (n == 0) b[0] = b[2] = b[4] = -1, b[1] = b[3] = b[5] = 1;
-    // Frame the periodic box rather than wherever the grains happen to be.
-    const FrameMeta meta = read_frame_meta(g);
-    if (meta.lx > 0 && meta.ly > 0 && n > 0) b[0] = 0, b[1] = meta.lx, b[2] = 0, b[3] = meta.ly;
-    if (!camera_set) fit_camera(b);
-    ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
-
-    // Colours per grain.
     std::vector<Rgb> colour(n);
+    std::array<double, 4> count{0, 0, 0, 0};  // by SlidingState
+    vtkDataArray* st = pd->GetArray("sliding_state");
+    vtkDataArray* z = need(pd, "coordination");
+    vtkDataArray* sl = st ? nullptr : need(pd, "sliding_contacts");
+    std::vector<int> state(n);
+    for (vtkIdType k = 0; k < n; ++k) {
+      state[k] = st ? std::clamp(int(st->GetTuple1(k)), 0, 3)
+                    : fixed->GetTuple1(k) ? kStateBase : z->GetTuple1(k) == 0 ? kStateNoContact
+                                                       : sl->GetTuple1(k) == 0 ? kStateSticking : kStateSliding;
+      count[state[k]] += 1;
+    }
+    const double flowing = count[kStateSliding] + count[kStateSticking] + count[kStateNoContact];
+    shares = {count[kStateSliding] / std::max(1.0, flowing), count[kStateSticking] / std::max(1.0, flowing),
+              count[kStateNoContact] / std::max(1.0, flowing)};
     switch (opt.color) {
       case ColorBy::Sliding: {
-        vtkDataArray* st = pd->GetArray("sliding_state");
-        vtkDataArray* z = st ? nullptr : need(pd, "coordination");
-        vtkDataArray* sl = st ? nullptr : need(pd, "sliding_contacts");
         const Rgb cs[4] = {kColourBase, kColourNoContact, kColourSticking, kColourSliding};
-        for (vtkIdType k = 0; k < n; ++k) {
-          int s;
-          if (st) s = std::clamp(int(st->GetTuple1(k)), 0, 3);
-          else s = fixed->GetTuple1(k) ? kStateBase : z->GetTuple1(k) == 0 ? kStateNoContact
-                                                    : sl->GetTuple1(k) == 0 ? kStateSticking : kStateSliding;
-          colour[k] = cs[s];
-        }
+        for (vtkIdType k = 0; k < n; ++k) colour[k] = cs[state[k]];
+        const auto labels = sliding_legend_labels(&shares);
+        for (int k = 0; k < 4; ++k) legend->SetEntryString(k, labels[k].c_str());
         break;
       }
       case ColorBy::Coordination: {
-        vtkDataArray* z = need(pd, "coordination");
+        int top = opt.coordination_max;
+        if (top <= 0)
+          for (vtkIdType k = 0; k < n; ++k)
+            if (!fixed->GetTuple1(k)) top = std::max(top, int(z->GetTuple1(k)));
+        set_coordination_levels(top);
         for (vtkIdType k = 0; k < n; ++k) {
           double c[3];
-          lut->GetColor(std::min<double>(z->GetTuple1(k), opt.coordination_max), c);
+          lut->GetColor(std::min<double>(z->GetTuple1(k), coordination_levels), c);
           colour[k] = fixed->GetTuple1(k) ? kColourBase
                                           : Rgb{std::uint8_t(std::lround(255 * c[0])), std::uint8_t(std::lround(255 * c[1])),
                                                 std::uint8_t(std::lround(255 * c[2]))};
@@ -346,18 +368,30 @@ struct GrainRenderer::Impl {
         break;
       }
     }
+    return colour;
+  }
 
-    // Visibility: only grains that can change a pixel go to OpenGL.
-    const auto tc = clock_type::now();
-    std::vector<std::int32_t> keep;
-    if (opt.cull_hidden) {
-      keep = visible_grains(xyz.data(), rad.data(), std::size_t(n), ren->GetActiveCamera(),
-                            ScreenGeometry{opt.width, opt.height, 2});
-    } else {
-      keep.resize(n);
-      for (vtkIdType k = 0; k < n; ++k) keep[k] = std::int32_t(k);
+  // The grains that go to OpenGL: with the cutaway only the back half, and of those only the
+  // ones that can change a pixel.
+  std::vector<std::int32_t> chosen(const std::vector<double>& xyz, const std::vector<double>& rad, const FrameMeta& m) {
+    const std::size_t n = rad.size();
+    std::vector<std::int32_t> idx;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!opt.cutaway || !(m.ly > 0) || xyz[3 * k + 1] >= 0.5 * m.ly) idx.push_back(std::int32_t(k));
+    if (!opt.cull_hidden) return idx;
+    std::vector<double> x(3 * idx.size()), r(idx.size());
+    for (std::size_t q = 0; q < idx.size(); ++q) {
+      for (int i = 0; i < 3; ++i) x[3 * q + i] = xyz[3 * idx[q] + i];
+      r[q] = rad[idx[q]];
     }
-    stats.cull_s = opt.cull_hidden ? seconds_since(tc) : 0.0;
+    std::vector<std::int32_t> keep = visible_grains(x.data(), r.data(), idx.size(), ren->GetActiveCamera(),
+                                                    ScreenGeometry{opt.width, opt.height, 2});
+    for (auto& k : keep) k = idx[k];
+    return keep;
+  }
+
+  void upload(const std::vector<std::int32_t>& keep, const std::vector<double>& xyz, const std::vector<double>& rad,
+              const std::vector<Rgb>& colour) {
     vtkNew<vtkPoints> pts;
     pts->SetDataTypeToDouble();
     pts->SetNumberOfPoints(vtkIdType(keep.size()));
@@ -379,11 +413,41 @@ struct GrainRenderer::Impl {
     poly->GetPointData()->AddArray(r);
     poly->GetPointData()->AddArray(rgb);
     poly->Modified();
+  }
+
+  RgbImage render(vtkUnstructuredGrid* g) {
+    vtkPointData* pd = g->GetPointData();
+    const vtkIdType n = g->GetNumberOfPoints();
+    vtkDataArray* radius = need(pd, "radius");
+    std::vector<double> xyz(3 * n), rad(n);
+    double b[6] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (vtkIdType k = 0; k < n; ++k) {
+      g->GetPoint(k, &xyz[3 * k]);
+      rad[k] = radius->GetTuple1(k);
+      for (int i = 0; i < 3; ++i) {
+        b[2 * i] = std::min(b[2 * i], xyz[3 * k + i] - rad[k]);
+        b[2 * i + 1] = std::max(b[2 * i + 1], xyz[3 * k + i] + rad[k]);
+      }
+    }
+    if (n == 0) b[0] = b[2] = b[4] = -1, b[1] = b[3] = b[5] = 1;
+    // Frame the periodic box rather than wherever the grains happen to be.
+    const FrameMeta meta = read_frame_meta(g);
+    if (meta.lx > 0 && meta.ly > 0 && n > 0) b[0] = 0, b[1] = meta.lx, b[2] = 0, b[3] = meta.ly;
+    if (!camera_set) fit_camera(b, meta.theta_deg);
+    ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
+
+    const std::vector<Rgb> colour = colours(pd, n);
+    const auto tc = clock_type::now();
+    const std::vector<std::int32_t> keep = chosen(xyz, rad, meta);
+    stats.cull_s = opt.cull_hidden ? seconds_since(tc) : 0.0;
+    upload(keep, xyz, rad, colour);
 
     if (opt.annotate) title->SetInput(frame_title(meta.theta_deg, meta.mu, meta.k_n, meta.h_nominal, meta.time).c_str());
     const auto td = clock_type::now();
     win->Render();
     RgbImage img = read_window(win);
+    if (opt.annotate)
+      draw_gravity_and_flow(img, opt.tilt ? camera_theta : 0.0, 0.05 * opt.width, 0.60 * opt.height, legend_px());
     stats.draw_s = seconds_since(td);
     stats.grains = std::size_t(n);
     stats.drawn = keep.size();
@@ -398,6 +462,7 @@ void GrainRenderer::reset_camera() { impl_->camera_set = false; }
 void GrainRenderer::set_velocity_max(double v) { impl_->opt.velocity_max = v; }
 const RenderStats& GrainRenderer::stats() const { return impl_->stats; }
 const RenderOptions& GrainRenderer::options() const { return impl_->opt; }
+std::array<double, 3> GrainRenderer::sliding_shares() const { return impl_->shares; }
 double GrainRenderer::pixels_per_unit() const { return impl_->opt.height / impl_->view_height; }
 
 std::array<double, 2> GrainRenderer::project(const double world[3]) const {

@@ -20,9 +20,12 @@ struct RenderOptions {
   int width = 1600, height = 1200;  // pixels
   ColorBy color = ColorBy::Sliding;
   bool cull_hidden = true;          // send only grains that can show (see occlusion.hpp)
-  bool annotate = true;             // title line, legend or colour bar
+  bool annotate = true;             // title line, legend or colour bar, arrows for gravity and flow
+  bool legend = true;               // the legend or colour bar (a figure of panels draws one for all)
+  bool tilt = true;                 // seen with the lab's vertical up: the base slopes down by θ
+  bool cutaway = false;             // only the back half (y > ly/2): the mid-plane's grains show
   double velocity_max = 0.0;        // top of the speed colour bar, sqrt(gd) (0 = this frame's largest)
-  int coordination_max = 8;         // top of the coordination colour bar
+  int coordination_max = 0;         // top of the coordination colour bar (0 = this frame's largest)
 };
 
 struct RenderStats {
@@ -48,12 +51,19 @@ class GrainRenderer {
   // Pixels per unit length at that point (the on-screen radius of a grain of radius 1).
   double pixels_per_unit() const;
   const RenderStats& stats() const;
+  // Shares of the flowing grains in each sliding state of the last render (sliding, sticking,
+  // no contact), for legends.
+  std::array<double, 3> sliding_shares() const;
   const RenderOptions& options() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The sliding-state legend's entries (sliding, sticking, no contact, base), with the flowing
+// grains' shares when given ("≥ 1 sliding contact: 23 %").
+std::array<std::string, 4> sliding_legend_labels(const std::array<double, 3>* shares);
 
 // Title line of a frame: "θ = 24°   μ = 0.5   k_n = 5.6·10⁶ mg/d   H = 20 d   t = 12.5 √(d/g)"
 // (H left out when h <= 0, i.e. unknown).

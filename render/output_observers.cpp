@@ -1,5 +1,6 @@
 #include "output_observers.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -20,6 +21,8 @@ VtkOutputObserver::VtkOutputObserver(const std::string& run_dir, const VtkOutput
 }
 
 void VtkOutputObserver::observe(const Snapshot& s) {
+  const double eps = 1e-9 * std::max(1.0, s.time);
+  if (s.time < opt_.from - eps || (opt_.until > 0 && s.time > opt_.until + eps)) return;
   const auto t0 = std::chrono::steady_clock::now();
   SeriesFrame f;
   f.index = frames_.empty() ? 0 : frames_.back().index + 1;

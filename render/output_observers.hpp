@@ -18,6 +18,7 @@ struct VtkOutputOptions {
   bool grains = true, contacts = true;
   Compressor compressor = Compressor::ZLib;
   double h_nominal = 0;       // for the frames' field data (title of pictures)
+  double from = 0, until = 0; // simulated times between which frames are written (until 0 = to the end)
 };
 
 class VtkOutputObserver : public Observer {

@@ -15,6 +15,7 @@
 #include "classroom/demo_file.hpp"
 #include "run/configure.hpp"
 #include "classroom/demo_sampler.hpp"
+#include "vtk_series.hpp"
 #include "io/scene.hpp"
 
 namespace fs = std::filesystem;
@@ -165,6 +166,22 @@ TEST(DemoDriver, TinyDemoEndToEnd) {
   const auto dj = nlohmann::json::parse(std::ifstream(d / "out" / "demo.json"));
   EXPECT_EQ(dj["runs"].size(), 2u);
   EXPECT_TRUE(dj["verdict"].contains("vx_non_monotonic"));
+  // The headline says "faster and hotter" only when both trends were measured to turn up.
+  const bool paradox = dj["verdict"]["vx_non_monotonic"].get<bool>() && dj["verdict"]["T_non_monotonic"].get<bool>();
+  EXPECT_EQ(txt.str().find("faster and hotter") != std::string::npos, paradox) << txt.str();
+  EXPECT_NE(txt.str().find(demo_headline(r.points)), std::string::npos);
+  // The pictures: every panel's frames at the same simulated times, with the contact network
+  // for ParaView; one figure of both panels under one header.
+  std::vector<double> t0, t1;
+  for (const auto& f : read_series((d / "out" / "mu_0.2").string())) t0.push_back(f.time);
+  for (const auto& f : read_series((d / "out" / "mu_1").string())) t1.push_back(f.time);
+  EXPECT_EQ(t0.size(), 3u);
+  EXPECT_EQ(t0, t1);
+  EXPECT_TRUE(fs::exists(d / "out" / "mu_1" / "vtk" / "contacts_000000.vtp"));
+  if (fs::exists(d / "out" / "panels.png")) {
+    EXPECT_TRUE(fs::exists(d / "out" / "movie.mp4"));
+    EXPECT_GT(fs::file_size(d / "out" / "panels.png"), 10000u);
+  }
   // The folder is not overwritten without --force.
   EXPECT_EQ(run_demo(a, nullptr), 2);
   fs::remove_all(d);
@@ -177,7 +194,10 @@ TEST(DemoFile, ShippedDemoIsValidAndShowsTheRange) {
   EXPECT_LE(*lo, 0.3);
   EXPECT_GE(*hi, 0.9);
   EXPECT_TRUE(std::any_of(d.mu.begin(), d.mu.end(), [](double m) { return std::fabs(m - 0.5) <= 0.1; }));
-  EXPECT_GE(d.frames, 10);
+  // The movie shows the flow: frames close in time (a grain moves well under a diameter between
+  // them: ⟨V_x⟩ ≤ 3.3 in this demo), at least 8 s long.
+  EXPECT_LE(d.frame_interval, 0.2);
+  EXPECT_GE(d.frames / double(d.fps), 8.0);
   EXPECT_EQ(d.color, "sliding");
   // Every panel's scene is valid (as the demo checks before it runs anything).
   for (double mu : d.mu) {

@@ -2,7 +2,10 @@
 // a sticking grain project. Runs with DISPLAY unset (off-screen EGL).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+
+#include <vtkPointData.h>
 
 #include "grain_dataset.hpp"
 #include "grain_renderer.hpp"
@@ -67,8 +70,14 @@ TEST_F(RenderImage, CoordinationAndVelocityColours) {
     const auto p = rr.project(s.grains.x[g].data());
     return im.at(int(std::lround(p[0])), int(std::lround(p[1])));
   };
-  // Colour bar 0..8: one contact is the second of nine viridis steps.
-  EXPECT_LE(colour_distance(at(r, img, s.A), viridis(1.0 / 8)), 8);
+  // The colour bar is fitted to the data: 0 … the most contacts of a flowing grain here.
+  auto* z = grid->GetPointData()->GetArray("coordination");
+  auto* fixed = grid->GetPointData()->GetArray("fixed");
+  int top = 0;
+  for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k)
+    if (!fixed->GetTuple1(k)) top = std::max(top, int(z->GetTuple1(k)));
+  ASSERT_EQ(top, 1);  // A, B, C, D have one contact each: the bar is 0 … 1, not 0 … 8
+  EXPECT_LE(colour_distance(at(r, img, s.A), viridis(1.0)), 8);
   EXPECT_LE(colour_distance(at(r, img, s.E), viridis(0.0)), 8);
   EXPECT_LE(colour_distance(at(r, img, s.F), kColourBase), 8);
 
@@ -98,6 +107,7 @@ TEST_F(RenderImage, HiddenGrainTestDoesNotChangeThePicture) {
   RenderOptions o;
   o.width = 480;
   o.height = 360;
+  o.tilt = false;  // the view from higher up, on which most of the block is hidden
   o.cull_hidden = false;
   GrainRenderer all(o);
   const RgbImage a = all.render(grid);

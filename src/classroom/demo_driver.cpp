@@ -161,9 +161,25 @@ std::string demo_table_markdown(const std::vector<DemoPoint>& pts) {
   return o.str();
 }
 
+std::string demo_headline(const std::vector<DemoPoint>& pts) {
+  std::vector<DemoPoint> ok;
+  for (const auto& p : pts)
+    if (p.rc == 0 && std::isfinite(p.vx.v)) ok.push_back(p);
+  if (ok.size() < 2) return "Too few runs finished to compare";
+  const Trend tv = trend(ok, &DemoPoint::vx), tt = trend(ok, &DemoPoint::T);
+  const std::string beyond_v = " beyond μ ≈ " + mu_text(ok[tv.i_min].mu), beyond_t = " beyond μ ≈ " + mu_text(ok[tt.i_min].mu);
+  if (tv.non_monotonic() && tt.non_monotonic())
+    return "More grain friction, yet a faster and hotter flow" + beyond_v;
+  if (tv.non_monotonic()) return "More grain friction, yet a faster flow" + beyond_v;
+  if (tt.non_monotonic()) return "More grain friction: a slower flow, but a hotter one" + beyond_t;
+  if (tv.falls) return "More grain friction, a slower flow";
+  if (tv.rises) return "More grain friction, a faster flow";
+  return "Grain friction and the flow: no change beyond the error bars";
+}
+
 std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, const std::vector<DemoPoint>& pts) {
   std::ostringstream o;
-  o << "== " << spec.title << " ==\n";
+  o << "== " << spec.title << " ==\n" << demo_headline(pts) << ".\n";
   if (flow.is_object()) {
     char b[256];
     std::snprintf(b, sizeof b, "θ = %s°, H = %s d, base %s × %s d, k_n = %s mg/d (the paper: 5.6e6), %s time units averaged per run\n",
@@ -227,15 +243,21 @@ std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, 
   for (std::size_t i = 1; i < ok.size(); ++i)
     if (ok[i].zeta.v > ok[iz].zeta.v) iz = i;
   o << "  * ζ = χ Z_c (how much of the contact network slides) is largest at μ = " << mu_text(ok[iz].mu) << " ("
-    << fmt_value(ok[iz].zeta.v, 2) << ") and " << fmt_value(hi.zeta.v, 2) << " at μ = " << mu_text(hi.mu)
-    << ": more friction per slide, but far fewer slides.\n";
+    << fmt_value(ok[iz].zeta.v, 2) << ")";
+  if (iz + 1 < ok.size())
+    o << " and " << fmt_value(hi.zeta.v, 2) << " at μ = " << mu_text(hi.mu) << ": more friction per slide, but fewer slides.\n";
+  else
+    o << ": here the network slides more as μ grows.\n";
   if (lo.has_dissipation && hi.has_dissipation)
     o << "  * Energy: at μ = " << mu_text(hi.mu) << ", sliding contacts dissipate " << percent(hi.sliding_share)
       << " of the energy, against " << percent(lo.sliding_share) << " at μ = " << mu_text(lo.mu)
-      << "; the rest goes into inelastic (normal) collisions.\n";
+      << "; normal damping (inelastic collisions) " << percent(hi.normal_share) << " and " << percent(lo.normal_share) << ".\n";
   o << (tv.non_monotonic() && tt.non_monotonic() ? "The μ paradox shows: more grain friction, and yet a faster, hotter flow beyond μ ≈ "
                                                        + mu_text(ok[tv.i_min].mu) + ".\n"
-        : tv.rises || tt.rises ? "The paradox shows in part: the flow speeds up again at high μ (see the error bars).\n"
+        : tv.non_monotonic() ? "The paradox shows in part: the flow speeds up again beyond μ ≈ " + mu_text(ok[tv.i_min].mu) +
+                                   ", but the agitation does not rise again beyond its error bars.\n"
+        : tt.non_monotonic() ? "The paradox shows in part: the agitation rises again beyond μ ≈ " + mu_text(ok[tt.i_min].mu) +
+                                   ", but the speed does not beyond its error bars.\n"
                                : "The paradox did not show beyond the error bars in this run.\n");
   for (const auto& p : ok)
     if ((!p.regime.empty() && p.regime != "steady") || std::fabs(p.drift_vx) > 0.05)

@@ -59,6 +59,11 @@ Trend trend(const std::vector<DemoPoint>& by_mu, Measured DemoPoint::*q);
 std::string fmt_measured(const Measured& m);
 std::string fmt_value(double v, int digits = 3);
 
+// One line saying what the runs showed (summary, plot and pictures): "More grain friction,
+// yet a faster and hotter flow beyond μ ≈ 0.7" only when both trends are non-monotonic beyond
+// their error bars, and what was seen otherwise.
+std::string demo_headline(const std::vector<DemoPoint>& by_mu);
+
 std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, const std::vector<DemoPoint>& by_mu);
 std::string demo_table_markdown(const std::vector<DemoPoint>& by_mu);
 

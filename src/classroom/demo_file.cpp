@@ -19,7 +19,12 @@ const std::vector<DemoKeyDoc>& demo_keys() {
        "Grain–grain friction of each panel, in the order shown (at least one low, one near 0.5, one high)"},
       {"demo.parallel", "integer", "2", "[1, 64]", "Runs at a time (the demo is sized for 2 cores)"},
       {"demo.threads_per_run", "integer", "1", "[1, 256]", "OpenMP threads of each run"},
-      {"demo.frames", "integer", "12", "[1, 1000]", "Frames of the movie, evenly spread over the shortest run (the same simulated times in every panel)"},
+      {"demo.frames", "integer", "200", "[1, 5000]",
+       "Frames of the movie, at the same simulated times in every panel, ending with the shortest run"},
+      {"demo.frame_interval", "number", "0.2", "[0.01, 100] sqrt(d/g)",
+       "Simulated time between movie frames (0.2: a grain moves well under a diameter)"},
+      {"demo.fps", "integer", "25", "[1, 60]", "Frames per second of the movie"},
+      {"demo.cutaway", "boolean", "false", "", "Pictures show only the back half of the chute (its mid-plane grains)"},
       {"demo.color", "string", "\"sliding\"", "sliding, coordination, velocity", "Colouring of the pictures"},
       {"demo.panel_width", "integer", "480", "[16, 4096] px", "Width of one panel"},
       {"demo.panel_height", "integer", "360", "[16, 4096] px", "Height of one panel"},
@@ -71,6 +76,11 @@ int integer(const std::string& key, const toml::node& n, int lo, int hi) {
     throw SceneError(key, "value " + shown(n) + " is out of range; allowed: an integer in [" + std::to_string(lo) +
                               ", " + std::to_string(hi) + "]");
   return int(v);
+}
+
+bool boolean(const std::string& key, const toml::node& n) {
+  if (!n.is_boolean()) throw SceneError(key, "value " + shown(n) + " is not a boolean; allowed: true or false");
+  return n.as_boolean()->get();
 }
 
 std::string string(const std::string& key, const toml::node& n, const std::vector<std::string>& choices = {}) {
@@ -136,7 +146,10 @@ DemoSpec parse_demo(const std::string& text, const std::string& source_dir, cons
     if (key == "demo.title") d.title = string(key, n);
     else if (key == "demo.parallel") d.parallel = integer(key, n, 1, 64);
     else if (key == "demo.threads_per_run") d.threads_per_run = integer(key, n, 1, 256);
-    else if (key == "demo.frames") d.frames = integer(key, n, 1, 1000);
+    else if (key == "demo.frames") d.frames = integer(key, n, 1, 5000);
+    else if (key == "demo.frame_interval") d.frame_interval = number(key, n, 0.01, 100.0);
+    else if (key == "demo.fps") d.fps = integer(key, n, 1, 60);
+    else if (key == "demo.cutaway") d.cutaway = boolean(key, n);
     else if (key == "demo.color") d.color = string(key, n, {"sliding", "coordination", "velocity"});
     else if (key == "demo.panel_width") d.panel_width = integer(key, n, 16, 4096);
     else if (key == "demo.panel_height") d.panel_height = integer(key, n, 16, 4096);

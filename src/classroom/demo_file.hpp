@@ -25,7 +25,10 @@ struct DemoSpec {
   std::vector<DemoOverride> overrides;
   int parallel = 2;                 // runs at a time
   int threads_per_run = 1;          // OpenMP threads of each run
-  int frames = 12;                  // movie frames (taken over the measuring stage)
+  int frames = 200;                 // movie frames, ending with the shortest run
+  double frame_interval = 0.2;      // simulated time between movie frames
+  int fps = 25;                     // movie frames per second
+  bool cutaway = false;             // pictures show the back half only (the mid-plane)
   std::string color = "sliding";    // colouring of the pictures
   int panel_width = 480, panel_height = 360;  // pixels of one panel
   std::string scene_toml;           // the scene part of the file (relative paths made absolute)

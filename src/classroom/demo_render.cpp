@@ -1,18 +1,21 @@
 // The demo's pictures, from the runs' VTK frames, through render/ (VTK, off-screen OpenGL):
-// one renderer for every panel, so camera, colours and legend are the same in each; panels are
-// laid side by side in μ order. Without render/ in the build the demo makes its numbers, table
-// and summary only, and says so.
+// one renderer for every panel, so camera and colours are the same in each; panels are laid
+// side by side in μ order under one title line (what the numbers showed), one legend and one
+// clock, each panel with its μ and its share of sliding grains. Every panel shows the same
+// simulated time. Without render/ in the build the demo makes its numbers, table and summary
+// only, and says so.
 #include "classroom/demo_render.hpp"
 
 #if __has_include("grain_renderer.hpp") && __has_include("movie_encoder.hpp") && __has_include("charts.hpp")
 #define CHUTELAB_DEMO_PICTURES 1
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <exception>
 #include <sstream>
 
+#include "annotation.hpp"
 #include "charts.hpp"
+#include "grain_dataset.hpp"
 #include "grain_renderer.hpp"
 #include "image.hpp"
 #include "movie_encoder.hpp"
@@ -36,97 +39,193 @@ DemoRenderResult render_demo(const DemoSpec&, const std::string&, const std::vec
 
 namespace {
 
-// Panels left to right on one picture (all the same size).
-RgbImage side_by_side(const std::vector<RgbImage>& panels) {
-  RgbImage out;
-  if (panels.empty()) return out;
-  out.height = panels.front().height;
-  for (const auto& p : panels) out.width += p.width;
-  out.rgb.assign(std::size_t(out.width) * out.height * 3, 255);
-  int x0 = 0;
-  for (const auto& p : panels) {
-    for (int y = 0; y < std::min(p.height, out.height); ++y)
-      std::memcpy(&out.rgb[3 * (std::size_t(y) * out.width + x0)], p.at(0, y), std::size_t(p.width) * 3);
-    x0 += p.width;
-  }
-  return out;
-}
-
-Panel versus_mu(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q, const std::string& y_title) {
+Panel versus_mu(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q, const std::string& y_title, float marker) {
   Panel p;
   p.x_title = "grain friction μ";
   p.y_title = y_title;
   Curve c;
   c.points = true;
+  c.marker = marker;
   c.colour = curve_colour(0);
+  std::vector<double> lo, hi;
   for (const auto& d : pts) {
     if (d.rc != 0) continue;
     const Measured m = d.*q;
     c.x.push_back(d.mu);
     c.y.push_back(m.v);
     const double e = std::isfinite(m.err) ? m.err : 0.0;
-    c.lo.push_back(m.v - e);
-    c.hi.push_back(m.v + e);
+    lo.push_back(m.v - e);
+    hi.push_back(m.v + e);
   }
-  const std::vector<double> lo = c.lo, hi = c.hi;
-  c.lo.clear();  // drawn as bars below, not as a band
-  c.hi.clear();
+  p.x_ticks = c.x;  // one tick per panel's μ: no crowded labels at projector font sizes
   p.curves.push_back(c);
-  // Error bars: one short vertical line per point (the band alone is faint with few points).
+  // ±1 standard error: a bar with caps wider than the marker, so it shows even when shorter.
+  const double cap = 0.025 * (c.x.empty() ? 1.0 : std::max(0.1, c.x.back() - c.x.front()));
   for (std::size_t k = 0; k < c.x.size(); ++k) {
-    Curve bar;
-    bar.x = {c.x[k], c.x[k]};
-    bar.y = {lo[k], hi[k]};
-    bar.colour = c.colour;
-    bar.width = 3.0f;
-    p.curves.push_back(bar);
+    for (const auto& seg : {std::pair{std::vector<double>{c.x[k], c.x[k]}, std::vector<double>{lo[k], hi[k]}},
+                            std::pair{std::vector<double>{c.x[k] - cap, c.x[k] + cap}, std::vector<double>{lo[k], lo[k]}},
+                            std::pair{std::vector<double>{c.x[k] - cap, c.x[k] + cap}, std::vector<double>{hi[k], hi[k]}}}) {
+      Curve bar;
+      bar.x = seg.first;
+      bar.y = seg.second;
+      bar.colour = Rgb{0, 0, 0};
+      bar.width = 2.5f;
+      p.curves.push_back(bar);
+    }
   }
   if (c.x.empty()) p.empty_note = "no finished run";
   return p;
 }
 
-}  // namespace
-
-std::vector<std::string> demo_render_sets(const DemoSpec& spec, double run_duration) {
-  // Grain frames only (their sliding state is counted from the contacts of the record step),
-  // at the same simulated times in every run: the movie's frames line up across panels.
-  std::ostringstream o;
-  o.precision(10);
-  // Frames fall at k·interval, k = 1, 2, …: frames + 1 intervals give `frames` frames before the
-  // shortest run ends (its last instant is not an output time).
-  o << "output.vtk_interval=" << run_duration / (std::max(1, spec.frames) + 1);
-  return {o.str(), "output.vtk_grains=true", "output.vtk_contacts=false"};
+void write_plot(const DemoSpec& spec, const std::string& dir, const std::vector<DemoPoint>& pts) {
+  Figure fig;
+  fig.title = demo_headline(pts) + "\ndepth averages of the flowing layer (±1 standard error)";
+  fig.columns = 2;
+  fig.width = 1400;
+  fig.height = 1000;
+  fig.font_px = 32;  // 3.2 % of the height: readable on a projector
+  const float marker = 14.0f;
+  fig.panels = {versus_mu(pts, &DemoPoint::vx, "⟨V_x⟩ / √(gd)", marker), versus_mu(pts, &DemoPoint::T, "⟨T⟩ / gd", marker),
+                versus_mu(pts, &DemoPoint::chi, "⟨χ⟩ sliding", marker), versus_mu(pts, &DemoPoint::zeta, "ζ = ⟨χ⟩⟨Z_c⟩", marker)};
+  fig.panels[2].y_floor = 0.0;
+  fig.panels[2].y_ceiling = 1.0;
+  (void)spec;
+  write_figure(fig, dir + "/plot.png");
 }
 
-DemoRenderResult render_demo(const DemoSpec& spec, const std::string& dir, const std::vector<DemoPoint>& pts) {
-  DemoRenderResult r;
-  std::vector<const DemoPoint*> ok;
+// The runs' frames, paired by simulated time: frame f of every panel is at the same t.
+struct Frames {
+  std::vector<const DemoPoint*> runs;
   std::vector<std::vector<SeriesFrame>> series;
+  std::size_t count = 0;
+};
+
+Frames common_frames(const std::vector<DemoPoint>& pts) {
+  Frames fr;
   for (const auto& p : pts) {
     if (p.rc != 0) continue;
     auto frames = read_series(p.dir);
     frames.erase(std::remove_if(frames.begin(), frames.end(), [](const SeriesFrame& f) { return f.grains.empty(); }),
                  frames.end());
     if (frames.empty()) continue;
-    ok.push_back(&p);
-    series.push_back(std::move(frames));
+    fr.runs.push_back(&p);
+    fr.series.push_back(std::move(frames));
   }
+  if (fr.series.empty()) return fr;
+  // Keep the frames whose times every run has (the longer runs stopped writing at the same t).
+  std::vector<double> times;
+  for (const auto& f : fr.series.front()) times.push_back(f.time);
+  for (auto& s : fr.series) {
+    std::vector<SeriesFrame> kept;
+    for (const auto& f : s)
+      if (std::any_of(times.begin(), times.end(), [&](double t) { return std::fabs(t - f.time) < 1e-6; })) kept.push_back(f);
+    s = std::move(kept);
+  }
+  fr.count = fr.series.front().size();
+  for (const auto& s : fr.series) fr.count = std::min(fr.count, s.size());
+  return fr;
+}
+
+// Title, legend and clock above the panels; each panel's μ and sliding share on it.
+class PanelFigure {
+ public:
+  PanelFigure(const DemoSpec& spec, const std::vector<DemoPoint>& pts, std::size_t panels)
+      : spec_(spec), headline_(demo_headline(pts)), panels_(int(panels)) {
+    const int h = spec.panel_height;
+    title_px_ = std::max(14, int(std::lround(0.085 * h)));
+    text_px_ = std::max(12, int(std::lround(0.065 * h)));
+    header_ = int(std::lround(2.9 * title_px_));
+  }
+  int width() const { return panels_ * spec_.panel_width; }
+  int height() const { return header_ + spec_.panel_height; }
+
+  RgbImage compose(const std::vector<RgbImage>& row, const std::vector<std::array<double, 3>>& shares,
+                   const std::vector<double>& mu, double t, double theta) const {
+    RgbImage out = blank_image(width(), height());
+    draw_text(out, headline_, int(0.4 * title_px_), int(0.2 * title_px_), title_px_, Anchor::TopLeft, {0, 0, 0}, true);
+    char clock[64];
+    std::snprintf(clock, sizeof clock, "t = %.1f √(d/g)", t);
+    draw_text(out, clock, width() - int(0.4 * title_px_), int(0.2 * title_px_), title_px_, Anchor::TopRight);
+    legend(out, int(1.65 * title_px_));
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      const int x0 = int(k) * spec_.panel_width;
+      paste(out, row[k], x0, header_);
+      char b[96];
+      std::snprintf(b, sizeof b, "μ = %g: %.0f %% of grains slide", mu[k], 100 * shares[k][0]);
+      draw_text(out, b, x0 + spec_.panel_width / 2, header_ + int(0.15 * text_px_), text_px_, Anchor::TopCentre);
+    }
+    draw_gravity_and_flow(out, theta, 0.03 * spec_.panel_width, header_ + 0.55 * spec_.panel_height, text_px_);
+    return out;
+  }
+
+ private:
+  void legend(RgbImage& out, int y) const {
+    if (spec_.color != "sliding") {
+      draw_text(out, spec_.color == "velocity" ? "colour: speed |v| (same scale in every panel)"
+                                               : "colour: contacts per grain (same scale in every panel)",
+                int(0.4 * title_px_), y, text_px_);
+      return;
+    }
+    const std::pair<Rgb, const char*> entries[] = {{kColourSliding, "≥ 1 sliding contact"},
+                                                   {kColourSticking, "sticking contacts only"},
+                                                   {kColourNoContact, "no contact"},
+                                                   {kColourBase, "base"}};
+    int x = int(0.4 * title_px_);
+    for (const auto& [c, name] : entries) {
+      const int r = text_px_ / 2;
+      draw_disc(out, x + r, y + int(0.6 * text_px_), r, c);
+      x += 2 * r + text_px_ / 3;
+      x += draw_text(out, name, x, y, text_px_).first + text_px_;
+    }
+  }
+  const DemoSpec& spec_;
+  std::string headline_;
+  int panels_, title_px_ = 0, text_px_ = 0, header_ = 0;
+};
+
+// The panels at frame f: one renderer, its camera fitted to the first picture drawn (the
+// highest μ's, the most dilated flow) and then kept.
+std::vector<RgbImage> render_row(GrainRenderer& r, const Frames& fr, std::size_t f,
+                                 std::vector<std::array<double, 3>>* shares, double* t, double* theta) {
+  std::vector<RgbImage> row(fr.runs.size());
+  shares->assign(fr.runs.size(), {0, 0, 0});
+  for (std::size_t k = fr.runs.size(); k-- > 0;) {
+    auto grains = read_vtu(fr.runs[k]->dir + "/" + fr.series[k][f].grains);
+    const FrameMeta m = read_frame_meta(grains);
+    *t = m.time;
+    *theta = m.theta_deg;
+    row[k] = r.render(grains);
+    (*shares)[k] = r.sliding_shares();
+  }
+  return row;
+}
+
+}  // namespace
+
+std::vector<std::string> demo_render_sets(const DemoSpec& spec, double run_duration) {
+  // Grains and contact-network frames (ParaView), `frames` of them frame_interval apart at the
+  // end of the shortest run, at the same simulated times in every run; longer runs stop writing there.
+  std::ostringstream interval, from, until;
+  interval.precision(10);
+  from.precision(10);
+  until.precision(10);
+  interval << "output.vtk_interval=" << spec.frame_interval;
+  // [D − (n + ½)Δ, D − ½Δ] holds n output times Δ apart (the run's very last instant is not one).
+  from << "output.vtk_from=" << std::max(0.0, run_duration - spec.frame_interval * (spec.frames + 0.5));
+  until << "output.vtk_until=" << run_duration - 0.5 * spec.frame_interval;
+  return {interval.str(), from.str(), until.str(), "output.vtk_grains=true", "output.vtk_contacts=true"};
+}
+
+DemoRenderResult render_demo(const DemoSpec& spec, const std::string& dir, const std::vector<DemoPoint>& pts) {
+  DemoRenderResult r;
   try {
-    // The plot needs no OpenGL window of its own beyond the chart's; make it first.
-    Figure fig;
-    fig.title = spec.title + "\n" + "depth averages of the flowing layer against the grain friction μ (±1 standard error)";
-    fig.columns = 2;
-    fig.width = 1400;
-    fig.height = 1000;
-    fig.panels = {versus_mu(pts, &DemoPoint::vx, "⟨V_x⟩ / √(gd)"), versus_mu(pts, &DemoPoint::T, "⟨T⟩ / gd"),
-                  versus_mu(pts, &DemoPoint::chi, "⟨χ⟩ (sliding contacts)"),
-                  versus_mu(pts, &DemoPoint::zeta, "ζ = ⟨χ⟩⟨Z_c⟩")};
-    write_figure(fig, dir + "/plot.png");
+    write_plot(spec, dir, pts);  // the plot needs no OpenGL window of its own beyond the chart's
     r.files.push_back(dir + "/plot.png");
   } catch (const std::exception& e) {
     r.note += std::string("plot not made: ") + e.what() + ". ";
   }
-  if (ok.empty()) {
+  const Frames fr = common_frames(pts);
+  if (fr.count == 0) {
     r.note += "snapshots and movie not made: no run has grain frames (vtk/)";
     return r;
   }
@@ -135,24 +234,28 @@ DemoRenderResult render_demo(const DemoSpec& spec, const std::string& dir, const
     opt.width = spec.panel_width;
     opt.height = spec.panel_height;
     opt.color = parse_color_by(spec.color);
+    opt.annotate = false;  // one title, legend and clock for the figure, not one per panel
+    opt.cutaway = spec.cutaway;
     GrainRenderer renderer(opt);
-    // The camera is fitted to the first picture: the highest μ's last frame, the most dilated.
-    std::vector<RgbImage> last(ok.size());
-    for (std::size_t k = ok.size(); k-- > 0;) last[k] = renderer.render(read_vtu(ok[k]->dir + "/" + series[k].back().grains));
-    write_png(side_by_side(last), dir + "/panels.png");
-    r.files.push_back(dir + "/panels.png");
-    std::size_t n = series.front().size();
-    for (const auto& s : series) n = std::min(n, s.size());
-    const RgbImage first = side_by_side(last);
-    MovieEncoder movie(dir + "/movie.mp4", first.width, first.height, 4.0);
-    for (std::size_t f = 0; f < n; ++f) {
-      std::vector<RgbImage> row;
-      for (std::size_t k = 0; k < ok.size(); ++k) row.push_back(renderer.render(read_vtu(ok[k]->dir + "/" + series[k][f].grains)));
-      movie.add(side_by_side(row));
+    const PanelFigure figure(spec, pts, fr.runs.size());
+    std::vector<double> mu;
+    for (const DemoPoint* p : fr.runs) mu.push_back(p->mu);
+    MovieEncoder movie(dir + "/movie.mp4", figure.width(), figure.height(), double(spec.fps));
+    std::vector<std::array<double, 3>> shares;
+    double t = 0, theta = 0;
+    RgbImage last;
+    // The camera is fitted to the first picture drawn: the highest μ's last frame.
+    render_row(renderer, fr, fr.count - 1, &shares, &t, &theta);
+    for (std::size_t f = 0; f < fr.count; ++f) {
+      const auto row = render_row(renderer, fr, f, &shares, &t, &theta);
+      last = figure.compose(row, shares, mu, t, theta);
+      movie.add(last);
     }
     movie.finish();
+    write_png(last, dir + "/panels.png");  // the last common frame: the same t in every panel
+    r.files.push_back(dir + "/panels.png");
     r.files.push_back(dir + "/movie.mp4");
-    if (ok.size() < pts.size()) r.note += "panels show only the runs that finished with frames. ";
+    if (fr.runs.size() < pts.size()) r.note += "panels show only the runs that finished with frames. ";
   } catch (const std::exception& e) {
     r.note += std::string("snapshots and movie not made: ") + e.what();
   }

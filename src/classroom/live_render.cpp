@@ -16,6 +16,7 @@ namespace chute {
 FrameRenderer live_frame_renderer() {
   struct Renderers {
     std::map<std::string, std::unique_ptr<GrainRenderer>> by_color;
+    std::map<std::string, double> theta;  // slope each camera was tilted for
   };
   auto rs = std::make_shared<Renderers>();
   const auto options = [](const std::string& color) {
@@ -34,6 +35,10 @@ FrameRenderer live_frame_renderer() {
   return [rs, options](const Snapshot& s, const std::string& color) {
     auto& r = rs->by_color[color];
     if (!r) r = std::make_unique<GrainRenderer>(options(color));
+    // A new slope tilts the view again (the picture keeps the lab's vertical up).
+    auto seen = rs->theta.find(color);
+    if (seen != rs->theta.end() && seen->second != s.theta_deg) r->reset_camera();
+    rs->theta[color] = s.theta_deg;
     return encode_png(r->render(grains_dataset(s, 0.0)));  // H unknown here: left out of the title
   };
 }

@@ -131,6 +131,10 @@ std::vector<KeySpec> make_schema() {
       {"output.vtk_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
        "Simulated time between ParaView frames (vtk/grains_NNNNNN.vtu, vtk/contacts_NNNNNN.vtp, "
        "run.pvd); 0 = none"},
+      {"output.vtk_from", K::Number, "0.0", 0.0, 1e9, "sqrt(d/g)",
+       "Simulated time from which ParaView frames are written"},
+      {"output.vtk_until", K::Number, "0.0", 0.0, 1e9, "sqrt(d/g)",
+       "Simulated time after which no ParaView frame is written (0 = until the end)"},
       {"output.vtk_grains", K::Bool, "true", 0, 0, "", "Write the grains file of each frame"},
       {"output.vtk_contacts", K::Bool, "true", 0, 0, "", "Write the contact-network file of each frame"},
       {"output.vtk_compressor", K::String, "\"zlib\"", 0, 0, "",

@@ -93,6 +93,11 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
     o.contacts = scene.boolean("output.vtk_contacts");
     o.compressor = parse_compressor(scene.str("output.vtk_compressor"));
     o.h_nominal = cfg.h_nominal;
+    o.from = scene.num("output.vtk_from");
+    o.until = scene.num("output.vtk_until");
+    if (o.until > 0 && o.until < o.from)
+      throw SceneError("output.vtk_until", "value " + std::to_string(o.until) + " is before output.vtk_from = " +
+                                               std::to_string(o.from) + " (0 = until the end)");
     obs.push_back(std::make_unique<VtkOutputObserver>(run_dir, o));
   }
   if (scene.num("output.snapshot_interval") > 0) {
