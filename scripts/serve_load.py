@@ -33,7 +33,8 @@ def client(base, stop, counts):
                         p.read()
                         counts["png"] += 1
         except urllib.error.HTTPError as e:
-            counts["304" if e.code == 304 else "error"] += 1
+            key = "304" if e.code == 304 else f"http {e.code}"
+            counts[key] = counts.get(key, 0) + 1
         except OSError:
             counts["error"] += 1
         stop.wait(0.4)
@@ -75,8 +76,9 @@ def main():
     alone, _ = run(args, 0)
     watched, counts = run(args, args.clients)
     print(f"unwatched: {alone:.0f} steps/s")
+    other = ", ".join(f"{n} {k}" for k, n in counts.items() if k not in ("state", "304", "png"))
     print(f"watched by {args.clients} clients: {watched:.0f} steps/s ({counts['state']} state replies, "
-          f"{counts['304']} not modified, {counts['png']} pictures, {counts['error']} errors)")
+          f"{counts['304']} not modified, {counts['png']} pictures; refused or failed: {other})")
     print(f"watched / unwatched = {watched / alone:.3f}")
 
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "run/configure.hpp"
 #include "classroom/live_session.hpp"
@@ -132,4 +133,40 @@ TEST(LiveAverages, AWindowOfSnapshotsIsTheProfileModulesAverageWithItsErrors) {
   EXPECT_EQ(rolling.size(), 8u);
   EXPECT_NEAR(pooled.T, d8.T, 1e-12 * d8.T);
   EXPECT_NEAR(pooled.chi, d8.chi, 1e-12 * d8.chi);
+}
+
+TEST(LiveSession, ResetPutsTheGrainsBackWithTheClockRunningOn) {
+  SteadyFlow f = steady_flow();
+  ASSERT_TRUE(f.engine) << "the shared steady-flow run failed";
+  Engine& e = *f.engine;
+  const auto start = std::make_shared<EngineState>(e.state());
+  const double mu0 = e.model().mu;
+  EngineReset reset = [&](const Engine& now) {
+    InitialState init;
+    init.state = std::make_unique<EngineState>(*start);
+    init.state->time = now.time();
+    init.state->step = now.step();
+    return make_engine(init, f.cfg, 1);
+  };
+  LiveOptions lo;
+  lo.dir = temp_dir("live-reset");
+  lo.read_stdin = false;
+  lo.static_page = false;
+  LiveSession session(e, lo, {}, LayerEstimator(f.po.sampler, f.po.est), ParadoxOptions{}, reset);
+  ASSERT_TRUE(session.apply("set mu 0.9", "test"));
+  e.advance(200);
+  const double t_before = e.time();
+  ASSERT_TRUE(session.apply("reset", "test"));
+  const Engine& now = session.engine();
+  EXPECT_NE(&now, &e) << "the session runs the engine of the reset";
+  EXPECT_DOUBLE_EQ(now.model().mu, mu0);
+  EXPECT_GT(now.time(), t_before) << "the clock runs on (reset draws a frame)";
+  // The grains are where the lesson started, give or take the one recorded step of the frame.
+  double moved = 0;
+  for (std::size_t i = 0; i < now.grains().size(); ++i)
+    moved = std::max(moved, (now.grains().x[i] - start->grains.x[i]).norm());
+  EXPECT_LT(moved, 0.05);
+  std::stringstream log;
+  log << std::ifstream(lo.dir + "/commands.log").rdbuf();
+  EXPECT_NE(log.str().find("reset"), std::string::npos);
 }

@@ -22,8 +22,10 @@ struct ServeOptions {
   int port = 8080;                 // 0 = any free port (tests)
   std::string token;               // "" = none asked (loopback only)
   std::size_t max_body = 512;      // bytes of a command request
-  double requests_per_s = 100;     // per client address, sustained
-  double request_burst = 200;
+  // Per client address, sustained and at once: a class of 30 polling pages from one address (the
+  // loopback, or a school's NAT) makes about 110 requests a second.
+  double requests_per_s = 400;
+  double request_burst = 800;
   double commands_per_s = 5;       // for the whole class
   double command_burst = 20;
   int threads = 4;                 // worker threads
