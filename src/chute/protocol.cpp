@@ -18,6 +18,8 @@ StageEnd stage_end_from_string(const std::string& s) {
   if (s == "arrested") return StageEnd::Arrested;
   if (s == "steady") return StageEnd::Steady;
   if (s == "converged") return StageEnd::Converged;
+  if (s == "relaxed") return StageEnd::Relaxed;
+  if (s == "measured") return StageEnd::Measured;
   throw std::invalid_argument("unknown stage end condition '" + s + "'");
 }
 
@@ -27,6 +29,8 @@ const char* to_string(StageEnd e) {
     case StageEnd::Arrested: return "arrested";
     case StageEnd::Steady: return "steady";
     case StageEnd::Converged: return "converged";
+    case StageEnd::Relaxed: return "relaxed";
+    case StageEnd::Measured: return "measured";
   }
   return "?";
 }

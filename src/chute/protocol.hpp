@@ -6,7 +6,9 @@
 
 namespace chute {
 
-enum class StageEnd { Duration, Arrested, Steady, Converged };
+// Relaxed: steady by the trend test (measure/steady_trend.hpp), or arrested.
+// Measured: every depth average converged (profiles.converge_tol), or arrested.
+enum class StageEnd { Duration, Arrested, Steady, Converged, Relaxed, Measured };
 
 struct Stage {
   std::string name;
@@ -14,6 +16,7 @@ struct Stage {
   double duration = 0.0;  // sqrt(d/g); the longest, when an end condition is set
   bool measure = false;   // observers that average do so only in measuring stages
   StageEnd until = StageEnd::Duration;
+  double min_duration = 0.0;  // sqrt(d/g): no end condition is judged before this
 };
 
 // The paper's protocol: tilt to about 40° to erase the initial state, relax at θ, measure at θ.

@@ -74,8 +74,11 @@ std::vector<KeySpec> make_schema() {
       {"stage[].measure", K::Bool, "false", 0, 0, "", "Custom stage: observers measure in it"},
       {"stage[].until", K::String, "\"duration\"", 0, 0, "",
        "Custom stage: end condition: the full duration, or earlier once the flow is arrested "
-       "or steady, or once the averages have converged (profiles.converge_tol)",
-       {"duration", "arrested", "steady", "converged"}},
+       "or steady, or once the averages have converged (profiles.converge_tol); relaxed: steady by "
+       "the trend test (regime.trend_*) or arrested; measured: converged or arrested",
+       {"duration", "arrested", "steady", "converged", "relaxed", "measured"}},
+      {"stage[].min_duration", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "Custom stage: its end condition is not judged before this time in the stage", {}, false},
       // ---- neighbour lists ----
       {"neighbor.skin", K::Number, "0.2", 0.01, 2.0, "d", "Verlet skin"},
       {"neighbor.sort", K::Bool, "true", 0, 0, "", "Sort grains by cell at each rebuild"},
@@ -123,6 +126,18 @@ std::vector<KeySpec> make_schema() {
        "Arrested: mean kinetic energy per flowing grain over the last arrest_time below this"},
       {"regime.arrest_time", K::Number, "2.0", 0.0, 1e6, "sqrt(d/g)",
        "Time over which the kinetic energy is averaged for the arrest test"},
+      {"regime.arrest_decay_window", K::Number, "20.0", 0.0, 1e6, "sqrt(d/g)",
+       "until = \"relaxed\": arrest counts only when the kinetic energy has not risen over this window (not a pause)", {}, false},
+      {"regime.trend_window", K::Number, "150.0", 1.0, 1e7, "sqrt(d/g)",
+       "until = \"relaxed\": trailing window of the trend test (measure/steady_trend.hpp)", {}, false},
+      {"regime.trend_block", K::Number, "10.0", 0.01, 1e6, "sqrt(d/g)",
+       "Trend test: length of the blocks whose means are fitted (longer than the correlation time)", {}, false},
+      {"regime.trend_horizon", K::Number, "150.0", 0.0, 1e7, "sqrt(d/g)",
+       "Trend test: the longest relaxation time assumed; slope x horizon is the distance to the plateau", {}, false},
+      {"regime.trend_tol", K::Number, "0.01", 0.0, 10.0, "",
+       "Trend test: relaxed when (|slope| + z err) x horizon is at most this fraction of the mean V_x (KE: twice)", {}, false},
+      {"regime.trend_z", K::Number, "2.0", 0.0, 10.0, "",
+       "Trend test: standard errors of the slope added to it before comparing", {}, false},
       // ---- output ----
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},

@@ -1,5 +1,6 @@
 #include "measure/timeseries_observer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,7 +19,10 @@ nlohmann::json verdict_json(const RegimeVerdict& v) {
 void TimeSeriesObserver::stage_begin(const Snapshot& s) {
   const bool same = resumed_ && series_.size() && series_.stage_names[series_.stage.back()] == s.stage;
   resumed_ = false;
-  if (!same) stage_start_ = s.time;
+  if (!same) {
+    prev_stage_start_ = stage_start_;
+    stage_start_ = s.time;
+  }
 }
 
 RegimeVerdict TimeSeriesObserver::final_verdict() const {
@@ -49,10 +53,55 @@ bool TimeSeriesObserver::steady_now(double now) const {
   return stage_verdict(now).regime == Regime::Steady;
 }
 
-void TimeSeriesObserver::finish(const Snapshot&, nlohmann::json& summary) {
+TrendVerdict TimeSeriesObserver::trend_now(double now, bool kinetic_energy) const {
+  TrendParams p = opt_.trend;
+  if (kinetic_energy) p.tol *= 2.0;
+  const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
+  return trend_test(series_.t, kinetic_energy ? series_.ke : series_.vx_mean, now, p,
+                    kinetic_energy ? opt_.regime.ke_arrest : v_floor);
+}
+
+bool TimeSeriesObserver::relaxed_now(double now) const {
+  if (now - stage_start_ < opt_.trend.window) return false;
+  return trend_now(now, false).trend == Trend::Steady && trend_now(now, true).trend == Trend::Steady;
+}
+
+bool TimeSeriesObserver::arrested_for_good_now(double now) const {
+  ArrestParams p;
+  p.ke_arrest = opt_.regime.ke_arrest;
+  p.arrest_time = opt_.regime.arrest_time;
+  p.decay_window = opt_.arrest_decay_window;
+  return now - stage_start_ >= std::max(p.arrest_time, p.decay_window) &&
+         arrested_for_good(series_.t, series_.ke, now, p);
+}
+
+namespace {
+// Relaxation and measurement time used, the longest allowed and what ended them: the stage
+// before the last and the last stage of the protocol (erase, relax, measure).
+nlohmann::json stopping_json(const nlohmann::json& stages, double relax_start, double measure_start, double end) {
+  nlohmann::json j = nlohmann::json::object();
+  if (!stages.is_array() || stages.size() < 2) return j;
+  auto part = [&](const nlohmann::json& st, double used) {
+    return nlohmann::json{{"stage", st.value("name", "")}, {"time", used}, {"max", st.value("duration", 0.0)},
+                          {"until", st.value("until", "")}, {"ended_by", st.value("ended_by", "")}};
+  };
+  j["relax"] = part(stages[stages.size() - 2], measure_start - relax_start);
+  j["measure"] = part(stages[stages.size() - 1], end - measure_start);
+  return j;
+}
+}  // namespace
+
+void TimeSeriesObserver::finish(const Snapshot& snap, nlohmann::json& summary) {
   const RegimeVerdict v = final_verdict();
   summary["regime"] = to_string(v.regime);
   summary["regime_detail"] = verdict_json(v);
+  if (summary.contains("stages"))
+    summary["stopping"] = stopping_json(summary["stages"], prev_stage_start_, stage_start_, snap.time);
+  if (series_.size() > 0) {
+    const TrendVerdict tv = trend_now(snap.time, false);
+    summary["trend_vx"] = {{"trend", to_string(tv.trend)}, {"drift", tv.drift}, {"drift_bound", tv.drift_bound},
+                           {"blocks", tv.blocks}, {"reason", tv.reason}};
+  }
   if (!opt_.run_dir.empty()) write_text_atomic(opt_.run_dir + "/timeseries.csv", series_.csv());
 }
 
@@ -91,7 +140,7 @@ void TimeSeriesObserver::save(Archive& a) const {
   a.put("stage", std::vector<double>(s.stage.begin(), s.stage.end()));
   a.put("measuring", std::vector<double>(s.measuring.begin(), s.measuring.end()));
   a.put("stage_names", encode_strings(s.stage_names));
-  a.put("stage_start", {stage_start_});
+  a.put("stage_start", {stage_start_, prev_stage_start_});
 }
 
 void TimeSeriesObserver::load(const Archive& a) {
@@ -122,8 +171,10 @@ void TimeSeriesObserver::load(const Archive& a) {
     if (k < 0 || k >= static_cast<std::int32_t>(s.stage_names.size()))
       throw std::runtime_error("time series checkpoint: stage index out of range");
   const auto st = a.get("stage_start");
-  if (st.size() != 1) throw std::runtime_error("time series checkpoint: bad stage_start");
+  // One value in checkpoints written before the summary's "stopping" block existed.
+  if (st.size() != 1 && st.size() != 2) throw std::runtime_error("time series checkpoint: bad stage_start");
   stage_start_ = st[0];
+  prev_stage_start_ = st.size() == 2 ? st[1] : st[0];
   series_ = std::move(s);
   resumed_ = true;
 }

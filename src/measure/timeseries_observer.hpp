@@ -5,6 +5,7 @@
 
 #include "measure/observer.hpp"
 #include "measure/regime.hpp"
+#include "measure/steady_trend.hpp"
 #include "measure/timeseries.hpp"
 
 namespace chute {
@@ -12,6 +13,8 @@ namespace chute {
 struct TimeSeriesOptions {
   std::int64_t interval = 1;  // steps
   RegimeParams regime;
+  TrendParams trend;          // the relaxation test of until = "relaxed" (steady_trend.hpp)
+  double arrest_decay_window = 20.0;  // arrest for good: KE not rising over this (sqrt(d/g))
   std::string run_dir;        // "" = write no files
 };
 
@@ -36,11 +39,18 @@ class TimeSeriesObserver : public Observer {
   bool arrested_now(double now) const;
   // Steady over a full window inside the current stage.
   bool steady_now(double now) const;
+  // Relaxed (until = "relaxed"): the trend test passes on V_x and on the kinetic energy (at twice
+  // the tolerance: KE ∝ V²) over a trailing window that lies wholly inside the current stage.
+  bool relaxed_now(double now) const;
+  TrendVerdict trend_now(double now, bool kinetic_energy) const;
+  // Arrested for good, not paused (steady_trend.hpp), judged inside the current stage.
+  bool arrested_for_good_now(double now) const;
 
  private:
   TimeSeriesOptions opt_;
   TimeSeries series_;
   double stage_start_ = 0.0;
+  double prev_stage_start_ = 0.0;  // start of the stage before the current one (summary "stopping")
   bool resumed_ = false;  // after load(): the first stage_begin continues the saved stage
 };
 

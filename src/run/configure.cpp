@@ -143,7 +143,8 @@ ChuteConfig chute_config(const Scene& s) {
   } else {
     for (std::size_t i = 0; i < s.stage_count(); ++i)
       c.stages.push_back({s.stage_str(i, "name"), s.stage_num(i, "theta_deg"), s.stage_num(i, "duration"),
-                          s.stage_bool(i, "measure"), stage_end_from_string(s.stage_str(i, "until"))});
+                          s.stage_bool(i, "measure"), stage_end_from_string(s.stage_str(i, "until")),
+                          s.stage_num(i, "min_duration")});
   }
   return c;
 }

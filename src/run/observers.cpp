@@ -21,6 +21,16 @@ RegimeParams regime_params(const Scene& s) {
   return p;
 }
 
+TrendParams trend_params(const Scene& s) {
+  TrendParams p;
+  p.window = s.num("regime.trend_window");
+  p.block = s.num("regime.trend_block");
+  p.horizon = s.num("regime.trend_horizon");
+  p.tol = s.num("regime.trend_tol");
+  p.z = s.num("regime.trend_z");
+  return p;
+}
+
 ProfileOptions profile_options(const Scene& s, const ChuteConfig& cfg, std::int64_t interval) {
   ProfileOptions o;
   o.interval = interval;
@@ -66,6 +76,8 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
   TimeSeriesOptions to;
   to.interval = steps(scene.num("timeseries.interval"));
   to.regime = regime_params(scene);
+  to.trend = trend_params(scene);
+  to.arrest_decay_window = scene.num("regime.arrest_decay_window");
   to.run_dir = run_dir;
   auto series = std::make_unique<TimeSeriesObserver>(to);
   const TimeSeriesObserver* series_ptr = series.get();
@@ -121,14 +133,21 @@ JudgeSpec make_stage_judge(const std::vector<std::unique_ptr<Observer>>& observe
   }
   JudgeSpec j;
   j.check_interval = scene.num("timeseries.interval");
-  j.judge = [ts, prof](const Stage& st, const Snapshot& s) {
+  j.judge = [ts, prof](const Stage& st, const Snapshot& s) -> std::string {
+    const bool arrested = ts != nullptr && ts->arrested_now(s.time);
     switch (st.until) {
-      case StageEnd::Arrested: return ts != nullptr && ts->arrested_now(s.time);
-      case StageEnd::Steady: return ts != nullptr && ts->steady_now(s.time);
-      case StageEnd::Converged: return prof != nullptr && prof->converged();
-      case StageEnd::Duration: return false;
+      case StageEnd::Arrested: return arrested ? "arrested" : "";
+      case StageEnd::Steady: return ts != nullptr && ts->steady_now(s.time) ? "steady" : "";
+      case StageEnd::Converged: return prof != nullptr && prof->converged() ? "converged" : "";
+      case StageEnd::Relaxed:
+        if (ts != nullptr && ts->arrested_for_good_now(s.time)) return "arrested";
+        return ts != nullptr && ts->relaxed_now(s.time) ? "relaxed" : "";
+      case StageEnd::Measured:
+        if (arrested) return "arrested";
+        return prof != nullptr && prof->converged() ? "converged" : "";
+      case StageEnd::Duration: return "";
     }
-    return false;
+    return "";
   };
   return j;
 }
@@ -137,12 +156,14 @@ void apply_convergence_ends(const Scene& scene, std::vector<Stage>& stages) {
   const double tol = scene.num("profiles.converge_tol");
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& st = stages[i];
-    if (st.until == StageEnd::Converged && !(tol > 0 && scene.boolean("profiles.enabled")))
+    const bool converges = st.until == StageEnd::Converged || st.until == StageEnd::Measured;
+    if (converges && !(tol > 0 && scene.boolean("profiles.enabled")))
       throw SceneError("stage[" + std::to_string(i) + "].until",
-                       "value \"converged\" needs profiles.converge_tol > 0 and profiles.enabled = true");
-    if (st.until == StageEnd::Converged && !st.measure)
+                       std::string("value \"") + to_string(st.until) +
+                           "\" needs profiles.converge_tol > 0 and profiles.enabled = true");
+    if (converges && !st.measure)
       throw SceneError("stage[" + std::to_string(i) + "].until",
-                       "value \"converged\" needs a measuring stage (stage[" + std::to_string(i) +
+                       std::string("value \"") + to_string(st.until) + "\" needs a measuring stage (stage[" + std::to_string(i) +
                            "].measure = true)");
     if (tol > 0 && st.measure && st.until == StageEnd::Duration) st.until = StageEnd::Converged;
   }

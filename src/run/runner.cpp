@@ -64,6 +64,7 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
     }
     resumed_ = false;
     const std::int64_t end = pos_.stage_start_step + std::llround(st.duration / dt);
+    const std::int64_t min_steps = std::llround(st.min_duration / dt);
     std::string why = "duration";
     while (e_.step() < end) {
       if (stop && stop->load()) {
@@ -98,9 +99,11 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
         for (auto* o : observers_)
           if (next % o->interval() == 0) o->observe(s);
       }
-      if (st.until != StageEnd::Duration && judge_ && e_.step() % check_steps == 0) {
-        if (judge_(st, snapshot())) {
-          why = to_string(st.until);
+      if (st.until != StageEnd::Duration && judge_ && e_.step() % check_steps == 0 &&
+          e_.step() - pos_.stage_start_step >= min_steps) {
+        const std::string ended = judge_(st, snapshot());
+        if (!ended.empty()) {
+          why = ended;
           break;
         }
       }

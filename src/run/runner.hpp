@@ -13,8 +13,9 @@
 
 namespace chute {
 
-// Decides, from a snapshot taken every check interval, whether a stage ends early.
-using StageJudge = std::function<bool(const Stage&, const Snapshot&)>;
+// Decides, from a snapshot taken every check interval, whether a stage ends early: what ended
+// it ("arrested", "relaxed", ...), or "" to go on.
+using StageJudge = std::function<std::string(const Stage&, const Snapshot&)>;
 
 struct RunnerPosition {  // where in the protocol the run is (saved in checkpoints)
   std::size_t stage = 0;

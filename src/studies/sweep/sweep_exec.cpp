@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -252,36 +251,6 @@ std::vector<std::pair<std::size_t, PointResult>> ProcessPool::reap() {
 void ProcessPool::terminate_all() {
   if (g_stop.exchange(true)) return;  // the signal handler has forwarded its SIGTERM already
   for (auto& k : kids_) ::kill(k.pid, SIGTERM);
-}
-
-void run_points_locally(const SweepSpec& s, const std::vector<PointPlan>& plans, const ExecOptions& o,
-                        std::size_t jobs, std::vector<PointResult>& results,
-                        const std::function<void(std::size_t)>& on_start,
-                        const std::function<void(std::size_t)>& on_done) {
-  std::deque<std::size_t> pending;
-  for (std::size_t i = 0; i < plans.size(); ++i)
-    if (plans[i].action == PointAction::Run || plans[i].action == PointAction::Resume) pending.push_back(i);
-  ProcessPool pool(s, o, jobs);
-  while ((!pending.empty() && !stop_requested()) || pool.running() > 0) {
-    while (!stop_requested() && pool.has_room() && !pending.empty()) {
-      const std::size_t i = pending.front();
-      pending.pop_front();
-      try {
-        pool.start(i, plans[i].action);
-        if (on_start) on_start(i);
-      } catch (const std::exception& e) {
-        results[i].status = "failed";
-        results[i].error = e.what();
-        if (on_done) on_done(i);
-      }
-    }
-    auto finished_now = pool.reap();
-    for (auto& [i, r] : finished_now) {
-      results[i] = r;
-      if (on_done) on_done(i);
-    }
-    if (finished_now.empty()) sleep_briefly();
-  }
 }
 
 void install_stop_handlers() {

@@ -67,9 +67,11 @@ class ProcessPool {
   std::vector<Kid> kids_;
 };
 
-// Runs the points whose plan is Run or Resume on this machine, up to `jobs` at once, in order,
-// until all have ended or a stop was requested (install_stop_handlers). results[i] is filled as
-// point i ends; on_start / on_done report each (a point that could not start is "failed").
+// Runs the points whose plan is Run or Resume on this machine, up to `jobs` chains at once
+// (sweep_chain.hpp; without a chain axis every point is a chain of its own), in order, until
+// all have ended or a stop was requested (install_stop_handlers). results[i] is filled as point
+// i ends; on_start / on_done report each (a point that could not start is "failed", one whose
+// chain ended before it "not_run"). Defined in sweep_chain.cpp.
 void run_points_locally(const SweepSpec& s, const std::vector<PointPlan>& plans, const ExecOptions& o,
                         std::size_t jobs, std::vector<PointResult>& results,
                         const std::function<void(std::size_t)>& on_start,

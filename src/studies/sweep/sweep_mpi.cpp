@@ -7,6 +7,8 @@
 #include <string>
 #include <thread>
 
+#include "studies/sweep/sweep_chain.hpp"
+
 #ifdef CHUTELAB_HAVE_MPI
 // The C API only (the C++ bindings would need libmpi_cxx).
 #define OMPI_SKIP_MPICXX 1
@@ -18,13 +20,23 @@ namespace chute {
 
 namespace {
 #ifdef CHUTELAB_HAVE_MPI
-constexpr int kTagResult = 1;  // worker → 0: JSON {index, result}; index -1 = "ready"
-constexpr int kTagTask = 2;    // 0 → worker: {index, action}; index -1 = "no more work"
-constexpr int kTagStop = 3;    // 0 → worker: stop the running point (the sweep was interrupted)
+constexpr int kTagResult = 1;  // worker → 0: JSON {index, result} per point; index -1 = "ready for a chain"
+constexpr int kTagTask = 2;    // 0 → worker: {chain, actions...}; chain -1 = "no more work"
+constexpr int kTagStop = 3;    // 0 → worker: stop the running chain (the sweep was interrupted)
 
-void send_task(int rank, long index, int action) {
-  long msg[2] = {index, action};
-  MPI_Send(msg, 2, MPI_LONG, rank, kTagTask, MPI_COMM_WORLD);
+// A task: {chain, the plan action of each of its points in run order}; {-1}: no more work.
+void send_task(int rank, const std::vector<long>& task) {
+  MPI_Send(task.data(), int(task.size()), MPI_LONG, rank, kTagTask, MPI_COMM_WORLD);
+}
+
+std::vector<long> recv_task() {
+  MPI_Status st;
+  MPI_Probe(0, kTagTask, MPI_COMM_WORLD, &st);
+  int n = 0;
+  MPI_Get_count(&st, MPI_LONG, &n);
+  std::vector<long> task(std::size_t(std::max(n, 1)), -1);
+  MPI_Recv(task.data(), n, MPI_LONG, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return task;
 }
 
 void send_result(long index, const PointResult& r) {
@@ -103,35 +115,28 @@ int ranks_on_this_host() {
 void mpi_coordinate(const SweepSpec& s, const std::vector<PointPlan>& plans, const ExecOptions& o,
                     std::vector<PointResult>& results, const PointDone& done, int world_size) {
 #ifdef CHUTELAB_HAVE_MPI
+  // The unit handed out is a chain (a point of its own without a chain axis): its points run
+  // in order on one rank, each from the previous one's final state on that rank's disk.
+  const auto chains = chains_of(s);
   std::deque<std::size_t> pending;
-  for (std::size_t i = 0; i < plans.size(); ++i)
-    if (plans[i].action == PointAction::Run || plans[i].action == PointAction::Resume) pending.push_back(i);
-  ProcessPool own(s, o, 1);  // rank 0 runs points too, one at a time like every rank
+  for (std::size_t c : chains_with_work(s, plans)) pending.push_back(c);
+  ChainScheduler own(s, plans, o, 1, results, nullptr, [&](std::size_t i) {
+    results[i].where = where_am_i();
+    done(i);
+  });  // rank 0 runs chains too, one at a time like every rank
   std::vector<bool> busy(std::size_t(world_size), false);
   int workers = world_size - 1;
   bool stop_sent = false;
-  while (workers > 0 || own.running() > 0) {
+  while (workers > 0 || own.busy()) {
     bool idle = true;
     const bool stopping = stop_requested();
-    if (!stopping && own.has_room() && !pending.empty()) {
-      const std::size_t i = pending.front();
+    if (!stopping && own.has_room() && !own.busy() && !pending.empty()) {
+      own.add(pending.front());
       pending.pop_front();
       idle = false;
-      try {
-        own.start(i, plans[i].action);
-      } catch (const std::exception& e) {
-        results[i].status = "failed";
-        results[i].error = e.what();
-        done(i);
-      }
     }
-    for (auto& [i, r] : own.reap()) {
-      results[i] = r;
-      results[i].where = where_am_i();
-      done(i);
-      idle = false;
-    }
-    if (stopping && !stop_sent) {  // interrupt the points running on the other ranks
+    if (own.poll()) idle = false;
+    if (stopping && !stop_sent) {  // interrupt the chains running on the other ranks
       for (int w = 1; w < world_size; ++w)
         if (busy[std::size_t(w)]) MPI_Send(nullptr, 0, MPI_CHAR, w, kTagStop, MPI_COMM_WORLD);
       stop_sent = true;
@@ -143,19 +148,23 @@ void mpi_coordinate(const SweepSpec& s, const std::vector<PointPlan>& plans, con
       idle = false;
       const nlohmann::json msg = recv_json(st);
       const long index = msg["index"].get<long>();
-      if (index >= 0) {
+      if (index >= 0) {  // one point of a chain ended
         results[std::size_t(index)] = PointResult::from_json(msg["result"]);
         done(std::size_t(index));
-      }
-      const int w = st.MPI_SOURCE;
-      if (!stop_requested() && !pending.empty()) {
-        send_task(w, long(pending.front()), int(plans[pending.front()].action));
-        pending.pop_front();
-        busy[std::size_t(w)] = true;
-      } else {
-        send_task(w, -1, 0);
-        busy[std::size_t(w)] = false;
-        --workers;
+      } else {  // the rank is ready for a chain
+        const int w = st.MPI_SOURCE;
+        if (!stop_requested() && !pending.empty()) {
+          const std::size_t c = pending.front();
+          pending.pop_front();
+          std::vector<long> task = {long(c)};
+          for (std::size_t p : chains[c]) task.push_back(long(plans[p].action));
+          send_task(w, task);
+          busy[std::size_t(w)] = true;
+        } else {
+          send_task(w, {-1});
+          busy[std::size_t(w)] = false;
+          --workers;
+        }
       }
     }
     if (idle) sleep_briefly();
@@ -171,7 +180,7 @@ void mpi_release_workers(int world_size) {
     MPI_Status st;
     MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st);
     recv_json(st);  // its "ready"
-    send_task(st.MPI_SOURCE, -1, 0);
+    send_task(st.MPI_SOURCE, {-1});
   }
 #else
   (void)world_size;
@@ -180,29 +189,33 @@ void mpi_release_workers(int world_size) {
 
 void mpi_work(const SweepSpec& s, const ExecOptions& o) {
 #ifdef CHUTELAB_HAVE_MPI
+  const auto chains = chains_of(s);
   send_result(-1, PointResult{});  // ready
   for (;;) {
-    long task[2];
-    MPI_Recv(task, 2, MPI_LONG, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const std::vector<long> task = recv_task();
     if (task[0] < 0) break;
-    const auto index = std::size_t(task[0]);
-    PointResult result;
+    const auto c = std::size_t(task[0]);
+    // The actions rank 0 planned for this chain; the rest of the sweep is not this rank's.
+    std::vector<PointPlan> plans(s.points.size());
+    std::vector<PointResult> results(s.points.size());
+    for (std::size_t k = 0; k < chains[c].size() && k + 1 < task.size(); ++k) {
+      const std::size_t p = chains[c][k];
+      plans[p].action = PointAction(task[k + 1]);
+      if (plans[p].action == PointAction::Skip) results[p].status = "ok";
+      if (plans[p].action == PointAction::Invalid) results[p].status = "invalid";
+    }
     if (!stop_requested()) {
-      ProcessPool pool(s, o, 1);
-      try {
-        pool.start(index, PointAction(task[1]));
-      } catch (const std::exception& e) {
-        result.status = "failed";
-        result.error = e.what();
-      }
-      while (pool.running() > 0) {
-        if (stop_message_waiting()) pool.terminate_all();
-        for (auto& [i, r] : pool.reap()) result = r;
-        if (pool.running() > 0) sleep_briefly();
+      ChainScheduler sched(s, plans, o, 1, results, nullptr, [&](std::size_t i) {
+        results[i].where = where_am_i();
+        send_result(long(i), results[i]);
+      });
+      sched.add(c);
+      while (sched.busy()) {
+        if (stop_message_waiting()) sched.terminate_all();
+        if (!sched.poll()) sleep_briefly();
       }
     }
-    result.where = where_am_i();
-    send_result(long(index), result);
+    send_result(-1, PointResult{});  // ready for the next chain
   }
   while (stop_message_waiting()) {
   }

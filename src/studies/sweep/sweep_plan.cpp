@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "run/configure.hpp"
+#include "studies/sweep/sweep_chain.hpp"
 #include "io/scene.hpp"
 
 namespace chute {
@@ -132,6 +133,7 @@ std::vector<PointPlan> plan_sweep(const SweepSpec& s, const std::string& out_dir
     }
     plans.push_back(pl);
   }
+  propagate_chain_reruns(s, plans);
   return plans;
 }
 

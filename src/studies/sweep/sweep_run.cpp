@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "studies/sweep/sweep_run.hpp"
+#include "studies/sweep/sweep_chain.hpp"
 #include "studies/sweep/sweep_exec.hpp"
 #include "studies/sweep/sweep_figures.hpp"
 #include "studies/sweep/sweep_mpi.hpp"
@@ -102,6 +103,7 @@ int run_sweep(const SweepArgs& a) {
   const std::string out = a.out.empty() ? "sweeps/" + spec.name + "-" + spec.fidelity.preset +
                                               (spec.fidelity.adjusted ? "-adjusted" : "")
                                         : a.out;
+  link_chains(spec, out);  // every rank alike: a chain's points start from their parent's final state
   const bool distributed = mpi.active() && mpi.size() > 1;
   const int at_once = distributed ? 1 : a.jobs;
   int threads = a.threads;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "studies/sweep/sweep_chain.hpp"
 #include "studies/sweep/sweep_names.hpp"
 #include "io/scene.hpp"
 #include "io/scene_schema.hpp"
@@ -56,6 +57,16 @@ std::string node_text(const toml::node& n) {
 }
 
 bool is_scalar(const toml::node& n) { return !n.is_table() && !n.is_array(); }
+
+bool is_number_text(const std::string& v) {
+  try {
+    std::size_t used = 0;
+    std::stod(v, &used);
+    return used == v.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 std::string need_string(const toml::node& n, const std::string& key) {
   if (!n.is_string()) throw SceneError(key, "value " + node_text(n) + " is not a string");
@@ -142,6 +153,24 @@ std::vector<std::string> axis_values(const toml::node& n, const std::string& sho
   return out;
 }
 
+// chain = true (optionally start = one of the values): a continuation chain (sweep_chain.hpp).
+void parse_chain(const toml::table& t, const std::string& at, SweepAxis& a) {
+  if (t.contains("chain")) {
+    auto b = t["chain"].as_boolean();
+    if (!b) throw SceneError(at + ".chain", "value " + node_text(*t.get("chain")) + " is not a boolean; allowed: true or false");
+    a.chain = b->get();
+  }
+  if (!t.contains("start")) return;
+  if (!a.chain) throw SceneError(at + ".start", "only a chain has a start; add chain = true");
+  const double v = need_number(*t.get("start"), at + ".start");
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    if (std::stod(a.values[i].front()) == v) {
+      a.chain_start = long(i);
+      return;
+    }
+  throw SceneError(at + ".start", "value " + plain_value(node_text(*t.get("start"))) + " is not one of the axis' values");
+}
+
 SweepAxis parse_axis(const toml::table& t, std::size_t idx) {
   const std::string at = "vary[" + std::to_string(idx) + "]";
   check_known(t, "vary[].", at + ".");
@@ -183,6 +212,10 @@ SweepAxis parse_axis(const toml::table& t, std::size_t idx) {
     const std::string which = t.contains("values") ? "values" : "range";
     for (auto& v : axis_values(*t.get(which), at + "." + which)) a.values.push_back(std::vector<std::string>(a.keys.size(), v));
   }
+  if (t.contains("chain") && t["chain"].value_or(false))
+    for (auto& v : a.values)
+      if (!is_number_text(v.front()))
+        throw SceneError(at + ".chain", "a chain orders its values, so they must be numbers; " + plain_value(v.front()) + " is not");
   a.name = t.contains("name") ? need_string(*t.get("name"), at + ".name") : short_key_name(a.keys.front());
   if (!a.name.empty() && !is_folder_safe(a.name))
     throw SceneError(at + ".name", "value \"" + a.name + "\" must use only letters, digits and . _ + -");
@@ -199,6 +232,7 @@ SweepAxis parse_axis(const toml::table& t, std::size_t idx) {
     if (!is_folder_safe(a.labels[i]))
       throw SceneError(at + (t.contains("labels") ? ".labels[" + std::to_string(i) + "]" : ""),
                        "\"" + a.labels[i] + "\" cannot be part of a folder name (letters, digits and . _ + - only); give labels = [...]");
+  parse_chain(t, at, a);
   return a;
 }
 
@@ -298,6 +332,7 @@ void expand_points(SweepSpec& s, const std::vector<std::string>& head) {
       const SweepAxis& ax = s.axes[a];
       if (!name.empty()) name += "_";
       name += ax.name + ax.labels[idx[a]];
+      pt.axis_index.push_back(idx[a]);
       for (std::size_t k = 0; k < ax.keys.size(); ++k) {
         pt.sets.push_back(ax.keys[k] + "=" + ax.values[idx[a]][k]);
         pt.varied.emplace_back(ax.keys[k], ax.values[idx[a]][k]);
@@ -348,6 +383,9 @@ SweepSpec parse(const toml::table& t, const std::string& dir, const std::string&
   } else if (t.contains("vary")) {
     throw SceneError("vary", "must be [[vary]] blocks");
   }
+  for (std::size_t i = 0, chains = 0; i < s.axes.size(); ++i)
+    if (s.axes[i].chain && ++chains > 1)
+      throw SceneError("vary[" + std::to_string(i) + "].chain", "a sweep has at most one chain axis");
   std::set<std::string> varied;
   for (std::size_t i = 0; i < s.axes.size(); ++i)
     for (auto& k : s.axes[i].keys)
@@ -359,9 +397,11 @@ SweepSpec parse(const toml::table& t, const std::string& dir, const std::string&
   parse_plot(s, t.get("plot"));
 
   // Overrides in order: fidelity, then [set], then the point's values (later ones win).
-  std::vector<std::string> head = fidelity_overrides(s.fidelity, base_stage_names(s.base_scene));
+  s.stage_names = base_stage_names(s.base_scene);
+  std::vector<std::string> head = fidelity_overrides(s.fidelity, s.stage_names);
   head.insert(head.end(), s.fixed.begin(), s.fixed.end());
   expand_points(s, head);
+  build_chains(s);
   return s;
 }
 
@@ -404,6 +444,8 @@ const std::vector<SweepKey>& sweep_keys() {
       {"vary[].range.step", "number", "Spacing, positive"},
       {"vary[].name", "string", "Short name in point folder names (default: H, theta, mu, kn, ... or the key's last part)"},
       {"vary[].labels", "list of strings", "Text of each value in folder names and legends (default: the value)"},
+      {"vary[].chain", "boolean", "A continuation chain: the points run in order, each from the previous one's final state (no erase stage)"},
+      {"vary[].start", "number", "Chains: the value the chain starts from, running outward from it (default: the largest value, running down)"},
       {"plot", "table", "What the overlay plots show"},
       {"plot.x", "string", "Varied key (or axis name) on the x axis of depth-average panels (default: the last axis)"},
       {"plot.series", "string", "Varied key that separates series (default: the axis before the last)"},

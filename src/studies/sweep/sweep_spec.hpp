@@ -23,6 +23,8 @@ struct SweepAxis {
   std::vector<std::string> keys;                // scene keys this axis sets
   std::vector<std::vector<std::string>> values;  // values[i][k]: TOML text of key k at step i
   std::vector<std::string> labels;              // labels[i]: text of step i in folder names
+  bool chain = false;                           // a continuation chain (sweep_chain.hpp)
+  long chain_start = -1;                        // index of its start value (-1: the largest)
   std::size_t size() const { return values.size(); }
 };
 
@@ -30,6 +32,8 @@ struct SweepPoint {
   std::string name;                 // folder name under the sweep folder ("H20_theta24")
   std::vector<std::string> sets;    // every override, applied in order: fidelity, set, vary
   std::vector<std::pair<std::string, std::string>> varied;  // (key, value text) from the axes
+  std::vector<std::size_t> axis_index;  // index of its value on each axis
+  long parent = -1;                     // chains: the point whose final state it starts from
 };
 
 // What the overlay plots show (see docs/sweeps.md): the x axis of the depth-average panels,
@@ -49,6 +53,8 @@ struct SweepSpec {
   std::vector<SweepAxis> axes;
   PlotSpec plot;
   std::vector<SweepPoint> points;
+  std::vector<std::string> stage_names;           // the base scene's [[stage]] names (empty: protocol.*)
+  std::vector<std::vector<std::size_t>> chains;   // point indices in run order (sweep_chain.hpp)
 
   // Reads, validates and expands a sweep file. fidelity_preset (from --fidelity) replaces the
   // file's fidelity when not empty. Throws SceneError (key named, exit code 2).

@@ -115,8 +115,22 @@ std::optional<double> summary_at(const nlohmann::json& summary, const std::vecto
   return std::nullopt;
 }
 
+std::string settled_state(const nlohmann::json& sum) {
+  if (!sum.is_object() || !sum.contains("stopping") || !sum["stopping"].contains("relax")) return "";
+  const auto& relax = sum["stopping"]["relax"];
+  if (relax.value("until", "") != "relaxed") return "";
+  const std::string how = relax.value("ended_by", "");
+  const std::string measure = sum["stopping"].contains("measure") ? sum["stopping"]["measure"].value("ended_by", "") : "";
+  if (how == "arrested" || measure == "arrested") return "arrested";
+  if (how == "relaxed") return "relaxed";
+  return "not_relaxed";  // the relaxation reached its longest duration: not steady, not arrested
+}
+
 std::string flow_state(const nlohmann::json& sum) {
   if (!sum.is_object()) return "";
+  // Adaptive runs: decided by what ended the relaxation (the trend test, or arrest for good).
+  if (const std::string st = settled_state(sum); !st.empty())
+    return st == "arrested" ? "arrested" : st == "relaxed" ? "flowing" : "undecided";
   std::string verdict;
   if (sum.contains("regime")) {
     const auto& r = sum["regime"];
@@ -150,6 +164,12 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans, 
   const std::vector<std::string> params = {"H", "theta_deg", "mu", "k_n", "e_n", "n_c", "dt", "lx", "ly",
                                            "seed", "t_protocol", "t_measure", "N_flowing", "flow"};
   t.columns.insert(t.columns.end(), params.begin(), params.end());
+  // Chains and adaptive stopping add where a point started from and whether it settled.
+  bool chained = false, adaptive = false;
+  for (auto& p : s.points) chained = chained || p.parent >= 0;
+  for (auto& r : results) adaptive = adaptive || !settled_state(r.summary).empty();
+  if (chained) t.columns.push_back("starts_from");
+  if (adaptive) t.columns.push_back("settled");
   const std::size_t fixed_cols = t.columns.size();
 
   // Result columns: the union over the runs, in the order they first appear.
@@ -182,6 +202,8 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans, 
       for (auto& [k, v] : pv) put(k, num(v));
     }
     if (results[i].status == "ok") put("flow", flow_state(results[i].summary));
+    if (chained && s.points[i].parent >= 0) put("starts_from", s.points[std::size_t(s.points[i].parent)].name);
+    if (adaptive && results[i].status == "ok") put("settled", settled_state(results[i].summary));
     for (auto& [k, v] : cells[i]) put(k, v);
     t.rows.push_back(std::move(row));
   }

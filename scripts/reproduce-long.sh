@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The long reproduction runs at the fast fidelity (chains + adaptive stopping, scenes/converged/),
+# started in the background, niced, so that they survive the shell that started them; rerunning
+# this script resumes them where they stopped (a sweep skips its finished points and resumes an
+# interrupted one from its checkpoint; docs/sweeps.md). docs/reproduction.md says what they make.
+#
+#   scripts/reproduce-long.sh --install   # copy build/chutelab to $ROOT/bin/chutelab first
+#   scripts/reproduce-long.sh             # (re)start the lanes that are not running
+#   scripts/reproduce-long.sh --status    # what each lane is doing
+#   scripts/reproduce-long.sh --stop      # SIGTERM to the sweeps: runs checkpoint and stop
+#
+# Two lanes (one per core of the development machine), each running its sweeps one after the
+# other, ordered by cost against value so that whole figures come out early. A lane holds a lock:
+# a second start of the same lane does nothing. The runs use the binary $ROOT/bin/chutelab, a
+# copy, so rebuilding does not disturb them; replace it only after --stop (a running sweep
+# starts each new point from its own binary's path).
+set -u
+ROOT=${REPRO_RUNS:-/work/repro-runs}
+REPO=$(cd "$(dirname "$0")/.." && pwd)
+SCENES=$REPO/scenes/converged
+BIN=$ROOT/bin/chutelab
+mkdir -p "$ROOT/bin" "$ROOT/logs"
+
+# lane A: the μ figures (H = 20: 2,530 flowing grains, ~1 s per τ at k0/100)
+LANE_A=(
+  "fig08-09_mu.toml fig08-10-mu"        # Figs. 8-9: one chain of 9 at 27.5°
+  "fig08-10_mu.toml fig08-10-mu"        # Fig. 10: adds the 24° and 26° chains (reuses 27.5°)
+  "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
+)
+# lane B: the validation of the stopping rule, then the profile figures, then Fig. 2
+LANE_B=(
+  "validation.toml validation"          # 6 adaptive runs + 300 τ continuations (H = 20)
+  "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
+  "fig03-07b_height.toml fig03-07b-height"        # H = 15 ... 50, fresh starts
+  "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
+  "fig02_phase_diagram.toml fig02-phase-diagram"  # theta_stop(H) by bisection
+)
+
+run_lane() {  # name, then "file folder" entries
+  local name=$1
+  shift
+  exec 9>"$ROOT/lane-$name.lock"
+  flock -n 9 || { echo "lane $name is running already"; return 0; }
+  for entry in "$@"; do
+    set -- $entry
+    local file=$1 out=$2
+    [ -f "$SCENES/$file" ] || { echo "$(date -u +%FT%TZ) skip $file (not in this checkout)"; continue; }
+    echo "$(date -u +%FT%TZ) start $file -> $ROOT/$out"
+    nice -n 19 "$BIN" sweep "$SCENES/$file" --out "$ROOT/$out" --jobs 1 --threads-per-run 1 --quiet
+    local rc=$?
+    echo "$(date -u +%FT%TZ) end $file: exit code $rc"
+    [ $rc -eq 3 ] && { echo "interrupted: rerun scripts/reproduce-long.sh to continue"; return 3; }
+  done
+  echo "$(date -u +%FT%TZ) lane $name finished"
+}
+
+case "${1:-}" in
+  --install)
+    [ -x "$REPO/build/chutelab" ] || { echo "error: $REPO/build/chutelab is not built" >&2; exit 2; }
+    if pgrep -f "$BIN sweep" >/dev/null; then
+      echo "error: sweeps are running from $BIN; stop them first (--stop)" >&2
+      exit 2
+    fi
+    install -m 755 "$REPO/build/chutelab" "$BIN.tmp" && mv "$BIN.tmp" "$BIN"
+    git -C "$REPO" rev-parse HEAD > "$ROOT/bin/COMMIT"
+    echo "installed $BIN from $(cat "$ROOT/bin/COMMIT")"
+    ;;
+  --status)
+    for l in A B; do
+      echo "== lane $l"
+      tail -n 3 "$ROOT/logs/lane-$l.log" 2>/dev/null
+    done
+    pgrep -af "$BIN run" | sed 's/ --set / /g' | cut -c1-200
+    exit 0
+    ;;
+  --stop)
+    pkill -TERM -f "$BIN sweep" && echo "sent SIGTERM to the sweeps; they checkpoint their runs and exit"
+    exit 0
+    ;;
+  "") ;;
+  *) echo "usage: $0 [--install|--status|--stop]" >&2; exit 2 ;;
+esac
+[ -x "$BIN" ] || { echo "error: no $BIN: run $0 --install first" >&2; exit 2; }
+export -f run_lane
+export ROOT SCENES BIN
+setsid nohup bash -c "$(declare -p LANE_A); run_lane A \"\${LANE_A[@]}\"" >>"$ROOT/logs/lane-A.log" 2>&1 </dev/null &
+setsid nohup bash -c "$(declare -p LANE_B); run_lane B \"\${LANE_B[@]}\"" >>"$ROOT/logs/lane-B.log" 2>&1 </dev/null &
+echo "lanes started (logs: $ROOT/logs/lane-A.log, lane-B.log; sweeps under $ROOT)"

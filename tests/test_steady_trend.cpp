@@ -1,0 +1,209 @@
+// The adaptive stopping rules of measure/steady_trend.hpp on synthetic series: an exponential
+// approach to a plateau with noise is not called steady before about three time constants (and
+// only once it is within the tolerance of its plateau), a plateau is steady as soon as the window
+// is full, slow growth is rising; arrest for good against a pause; sustained flow.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "measure/steady_trend.hpp"
+
+using namespace chute;
+
+namespace {
+
+constexpr double kDt = 0.5;  // the time series interval of a run
+
+struct Series {
+  std::vector<double> t, y;
+};
+
+// y(t) = plateau (1 - a e^{-t/tau}) + white noise of relative size sigma, sampled every kDt.
+Series approach(double t_end, double a, double tau, double sigma, unsigned seed, double plateau = 6.8) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma * plateau);
+  Series s;
+  for (double t = 0; t <= t_end + 1e-9; t += kDt) {
+    s.t.push_back(t);
+    s.y.push_back(plateau * (1.0 - a * std::exp(-t / tau)) + noise(rng));
+  }
+  return s;
+}
+
+// The first time (checked every kDt from the window's end on) at which the test says steady.
+double first_steady(const Series& s, const TrendParams& p) {
+  for (std::size_t r = 0; r < s.t.size(); ++r) {
+    if (s.t[r] < p.window) continue;
+    if (trend_test(s.t, s.y, s.t[r], p, 1e-3).trend == Trend::Steady) return s.t[r];
+  }
+  return NAN;
+}
+
+}  // namespace
+
+TEST(SteadyTrend, ExponentialApproachIsNotSteadyBeforeThreeTimeConstants) {
+  const TrendParams p;  // window 150, horizon 150, tol 1 %
+  const double tau = 150.0;
+  for (double a : {0.3, -0.3, 0.1}) {  // from below, from above (after the erase), a small step
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      const Series s = approach(2000, a, tau, 0.01, seed);
+      const double t = first_steady(s, p);
+      ASSERT_TRUE(std::isfinite(t)) << "a = " << a << ", seed " << seed;
+      // Never before 3 time constants for the large steps; for the small step (10 %) never
+      // before the remaining distance e^{-t/τ}·|a| is below the tolerance.
+      if (std::fabs(a) >= 0.3) EXPECT_GE(t, 3.0 * tau) << "a = " << a << ", seed " << seed;
+      EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << "a = " << a << ", seed " << seed << ", t = " << t;
+      // ... and it does stop, within about 5 time constants.
+      EXPECT_LE(t, 5.0 * tau) << "a = " << a;
+    }
+  }
+}
+
+TEST(SteadyTrend, TheOldHalvesTestWouldHavePassedTooEarly) {
+  // The issue's case: with τ = 150 the means of the halves of the last 100 τ differ by
+  // a (τ/50)(1 - e^{-1/3})² e^{-(t-100)/τ}; that falls below 2 % at t_h = 100 + τ ln(...), when
+  // the flow is still more than 4 % from its plateau. The trend test at that time must not pass.
+  const double tau = 150.0, a = 0.3;
+  const double g = 1.0 - std::exp(-50.0 / tau);
+  const double t_halves = 100.0 + tau * std::log(a * (tau / 50.0) * g * g / 0.02);
+  const Series s = approach(t_halves, a, tau, 0.0, 1);
+  EXPECT_GT(a * std::exp(-t_halves / tau), 0.04);  // still > 4 % away
+  EXPECT_NE(trend_test(s.t, s.y, t_halves, TrendParams{}, 1e-3).trend, Trend::Steady);
+}
+
+TEST(SteadyTrend, PlateauIsSteadyOnceTheWindowIsFull) {
+  const TrendParams p;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Series s = approach(400, 0.0, 150, 0.01, seed);
+    EXPECT_EQ(first_steady(s, p), p.window) << "seed " << seed;
+    // A window not yet filled is never steady.
+    EXPECT_EQ(trend_test(s.t, s.y, 100, p, 1e-3).trend, Trend::TooShort);
+  }
+}
+
+TEST(SteadyTrend, NoiseTooLargeToBoundTheTrendIsUndecidedNotSteady) {
+  const TrendParams p;
+  const Series s = approach(400, 0.0, 150, 0.2, 3);  // 20 % noise: the slope's error alone exceeds 1 %
+  const TrendVerdict v = trend_test(s.t, s.y, 400, p, 1e-3);
+  EXPECT_EQ(v.trend, Trend::Undecided) << v.reason;
+}
+
+TEST(SteadyTrend, SlowGrowthIsRising) {
+  // 1 % per 100 time units (the μ = 0.2 flow of the reference runs keeps accelerating).
+  Series s;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (double t = 0; t <= 1000; t += kDt) {
+    s.t.push_back(t);
+    s.y.push_back(10.0 * (1.0 + 1e-4 * t) * (1.0 + noise(rng)));
+  }
+  for (double t_to : {300.0, 600.0, 1000.0}) {
+    const TrendVerdict v = trend_test(s.t, s.y, t_to, TrendParams{}, 1e-3);
+    EXPECT_EQ(v.trend, Trend::Rising) << v.reason;
+    EXPECT_NEAR(v.drift, 0.015 / (1.0 + 1e-4 * (t_to - 75)), 0.004);  // 150 × 1e-4 relative
+  }
+}
+
+TEST(SteadyTrend, ArrestForGoodButNotAPause) {
+  const ArrestParams p;  // 1e-4, 2, 20
+  Series decay, pause;
+  for (double t = 0; t <= 60; t += kDt) {
+    decay.t.push_back(t);
+    decay.y.push_back(0.5 * std::exp(-t / 3.0));  // a pile stopping
+    pause.t.push_back(t);
+    // Stops, then restarts: below the threshold around t = 40, rising again after.
+    pause.y.push_back(t < 40 ? 0.5 * std::exp(-t / 3.0) : 1e-6 * std::exp((t - 40) / 1.0));
+  }
+  EXPECT_FALSE(arrested_for_good(decay.t, decay.y, 15, p));  // the decay window is not filled yet
+  EXPECT_FALSE(arrested_for_good(decay.t, decay.y, 22, p));  // KE still 3e-4 > 1e-4
+  EXPECT_TRUE(arrested_for_good(decay.t, decay.y, 40, p));
+  // At t = 45 the mean over the last 2 time units is still below 1e-4 (1e-6 e^{3..5}: ~7e-5),
+  // but the energy is rising again: a pause, not an arrest.
+  EXPECT_FALSE(arrested_for_good(pause.t, pause.y, 45, p));
+}
+
+TEST(SteadyTrend, SustainedFlowNeedsTimeAndNoFall) {
+  const FlowParams p;  // min 100, flow_ke 1e-2, trend over 50 at 5 %
+  const Series steady = approach(300, 0.0, 150, 0.02, 5, 0.5);  // KE 0.5 per grain
+  EXPECT_FALSE(flow_sustained(steady.t, steady.y, 0, 80, p));   // too early
+  EXPECT_TRUE(flow_sustained(steady.t, steady.y, 0, 200, p));
+  Series dying;
+  for (double t = 0; t <= 300; t += kDt) {
+    dying.t.push_back(t);
+    dying.y.push_back(0.5 * std::exp(-t / 100.0));  // a flow slowly stopping
+  }
+  EXPECT_FALSE(flow_sustained(dying.t, dying.y, 0, 200, p));
+}
+
+// ---- on short real runs (the tiny soft chute of the measurement tests) ----
+#include "measure_fixtures.hpp"
+
+namespace {
+std::string adaptive_protocol(double theta) {
+  std::ostringstream o;
+  o << R"([profiles]
+converge_tol = 0.2
+block_time = 1.0
+[regime]
+trend_window = 20.0
+trend_block = 2.0
+trend_horizon = 20.0
+trend_tol = 0.1
+arrest_decay_window = 10.0
+[[stage]]
+name = "erase"
+theta_deg = 40.0
+duration = 5.0
+[[stage]]
+name = "relax"
+theta_deg = )" << theta << R"(
+duration = 300.0
+min_duration = 30.0
+until = "relaxed"
+[[stage]]
+name = "measure"
+theta_deg = )" << theta << R"(
+duration = 100.0
+min_duration = 10.0
+measure = true
+until = "measured"
+)";
+  return o.str();
+}
+}  // namespace
+
+TEST(AdaptiveRun, AFlowRelaxesThenMeasuresToTheTolerance) {
+  const std::string dir = chute::testing::cached_run("adaptive-flow", chute::testing::tiny_chute(6.0, adaptive_protocol(26.0)));
+  ASSERT_FALSE(dir.empty());
+  const auto s = chute::testing::read_json(dir + "/summary.json");
+  const auto& relax = s["stopping"]["relax"];
+  const auto& measure = s["stopping"]["measure"];
+  EXPECT_EQ(relax["ended_by"], "relaxed") << s["stopping"].dump();
+  EXPECT_GE(relax["time"].get<double>(), 30.0 - 1e-9);  // not before min_duration ...
+  EXPECT_LT(relax["time"].get<double>(), 300.0);        // ... and well before the longest
+  EXPECT_EQ(relax["max"], 300.0);
+  EXPECT_EQ(measure["ended_by"], "converged") << s["stopping"].dump();
+  EXPECT_GE(measure["time"].get<double>(), 10.0 - 1e-9);
+  EXPECT_LE(measure["time"].get<double>(), 100.0);
+  // The times add up to the run's clock (erase 5 + relax + measure, to whole steps).
+  EXPECT_NEAR(5.0 + relax["time"].get<double>() + measure["time"].get<double>(), s["time"].get<double>(), 0.01);
+  // Converged: every depth average's relative error at the tolerance (over the whole measuring
+  // window, which is what the summary reports unless it averaged from a steady onset).
+  if (!s["averaging_window"]["from_steady_onset"].get<bool>())
+    for (const char* k : {"phi", "vx", "T", "Zc", "chi"})
+      EXPECT_LE(s["averages_err"][k].get<double>() / std::fabs(s["averages"][k].get<double>()), 0.2 + 1e-9) << k;
+}
+
+TEST(AdaptiveRun, APileBelowThresholdEndsAsArrested) {
+  const std::string dir = chute::testing::cached_run("adaptive-pile", chute::testing::tiny_chute(4.0, adaptive_protocol(15.0)));
+  ASSERT_FALSE(dir.empty());
+  const auto s = chute::testing::read_json(dir + "/summary.json");
+  EXPECT_EQ(s["stopping"]["relax"]["ended_by"], "arrested") << s["stopping"].dump();
+  EXPECT_EQ(s["stopping"]["measure"]["ended_by"], "arrested") << s["stopping"].dump();
+  // Arrest is judged from min_duration on, and a decay window later at the earliest.
+  EXPECT_GE(s["stopping"]["relax"]["time"].get<double>(), 30.0 - 1e-9);
+  EXPECT_LT(s["stopping"]["relax"]["time"].get<double>(), 100.0);
+}
