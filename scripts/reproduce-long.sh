@@ -4,20 +4,22 @@
 # this script resumes them where they stopped (a sweep skips its finished points and resumes an
 # interrupted one from its checkpoint; docs/sweeps.md). docs/reproduction.md says what they make.
 #
-#   scripts/reproduce-long.sh --install   # copy build/chutelab to $ROOT/bin/chutelab first
+#   scripts/reproduce-long.sh --install   # copy build/chutelab and scenes/converged/ to $ROOT first
 #   scripts/reproduce-long.sh             # (re)start the lanes that are not running
 #   scripts/reproduce-long.sh --status    # what each lane is doing
 #   scripts/reproduce-long.sh --stop      # SIGTERM to the sweeps: runs checkpoint and stop
 #
 # Two lanes (one per core of the development machine), each running its sweeps one after the
 # other, ordered by cost against value so that whole figures come out early. A lane holds a lock:
-# a second start of the same lane does nothing. The runs use the binary $ROOT/bin/chutelab, a
-# copy, so rebuilding does not disturb them; replace it only after --stop (a running sweep
-# starts each new point from its own binary's path).
+# a second start of the same lane does nothing. The runs use copies, $ROOT/bin/chutelab and the
+# sweep files in $ROOT/scenes/, so rebuilding or editing the checkout does not disturb them;
+# replace them only after --stop (a running sweep starts each new point from its binary's path;
+# a sweep file edited after its points ran reruns them). --add-scenes copies sweep files that
+# are not there yet (safe while the lanes run).
 set -u
 ROOT=${REPRO_RUNS:-/work/repro-runs}
 REPO=$(cd "$(dirname "$0")/.." && pwd)
-SCENES=$REPO/scenes/converged
+SCENES=$ROOT/scenes
 BIN=$ROOT/bin/chutelab
 mkdir -p "$ROOT/bin" "$ROOT/logs"
 
@@ -62,8 +64,14 @@ case "${1:-}" in
       exit 2
     fi
     install -m 755 "$REPO/build/chutelab" "$BIN.tmp" && mv "$BIN.tmp" "$BIN"
+    mkdir -p "$SCENES" && cp "$REPO"/scenes/converged/*.toml "$SCENES/"
     git -C "$REPO" rev-parse HEAD > "$ROOT/bin/COMMIT"
-    echo "installed $BIN from $(cat "$ROOT/bin/COMMIT")"
+    echo "installed $BIN and $SCENES from $(cat "$ROOT/bin/COMMIT")"
+    ;;
+  --add-scenes)
+    mkdir -p "$SCENES" && cp -n "$REPO"/scenes/converged/*.toml "$SCENES/"
+    ls "$SCENES"
+    exit 0
     ;;
   --status)
     for l in A B; do
@@ -78,7 +86,7 @@ case "${1:-}" in
     exit 0
     ;;
   "") ;;
-  *) echo "usage: $0 [--install|--status|--stop]" >&2; exit 2 ;;
+  *) echo "usage: $0 [--install|--add-scenes|--status|--stop]" >&2; exit 2 ;;
 esac
 [ -x "$BIN" ] || { echo "error: no $BIN: run $0 --install first" >&2; exit 2; }
 export -f run_lane

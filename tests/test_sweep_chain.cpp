@@ -118,6 +118,12 @@ TEST(SweepChain, TheFileDeclaresChainsAndTheOtherAxesMakeIndependentOnes) {
   refused("[[vary]]\nkey = \"contact.mu\"\nvalues = [0.3, 0.5]\nchain = 1\n", "vary[0].chain");
   refused("[[vary]]\nkey = \"contact.damping\"\nvalues = [\"restitution\", \"constant\"]\nchain = true\n",
           "vary[0].chain");
+  // A zip may repeat a value in one key (validation.toml: μ = 0.5 at two angles), not a whole step.
+  refused("[[vary]]\nzip = { \"contact.mu\" = [0.3, 0.3], \"contact.e_n\" = [0.8, 0.8] }\nlabels = [\"a\", \"b\"]\n",
+          "vary[0].zip");
+  EXPECT_EQ(SweepSpec::from_string(chain_sweep(t.dir, "[[vary]]\nzip = { \"contact.mu\" = [0.3, 0.3], \"contact.e_n\" = "
+                                                      "[0.8, 0.9] }\nlabels = [\"a\", \"b\"]\n"),
+                                   t.dir.string(), "zip").points.size(), 2u);
   refused(std::string(kChainSweep) + "[[vary]]\nkey = \"contact.e_n\"\nvalues = [0.5, 0.88]\nchain = true\n",
           "vary[2].chain");
 }

@@ -119,7 +119,8 @@ std::string fmt_number(double v) {
 }
 
 // The value list of an axis key: an array of scalars, or {from, to, step}.
-std::vector<std::string> axis_values(const toml::node& n, const std::string& shown) {
+// unique: no value twice (a zip's lists may repeat values; its tuples may not, see parse_axis).
+std::vector<std::string> axis_values(const toml::node& n, const std::string& shown, bool unique = true) {
   std::vector<std::string> out;
   if (auto arr = n.as_array()) {
     if (arr->empty()) throw SceneError(shown, "is an empty list; give at least one value");
@@ -146,7 +147,7 @@ std::vector<std::string> axis_values(const toml::node& n, const std::string& sho
   } else {
     throw SceneError(shown, "must be a list of values or a range {from = ..., to = ..., step = ...}");
   }
-  for (std::size_t i = 0; i < out.size(); ++i)
+  for (std::size_t i = 0; unique && i < out.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (plain_value(out[i]) == plain_value(out[j]))
         throw SceneError(shown, "value " + plain_value(out[i]) + " appears twice");
@@ -187,7 +188,7 @@ SweepAxis parse_axis(const toml::table& t, std::size_t idx) {
       const std::string key(k.str());
       check_scene_key(key, at + ".zip." + key);
       a.keys.push_back(key);
-      cols.push_back(axis_values(n, at + ".zip." + key));
+      cols.push_back(axis_values(n, at + ".zip." + key, false));
       if (cols.back().size() != cols.front().size())
         throw SceneError(at + ".zip." + key, "has " + std::to_string(cols.back().size()) + " values but " +
                                                  a.keys.front() + " has " + std::to_string(cols.front().size()) +
@@ -197,6 +198,17 @@ SweepAxis parse_axis(const toml::table& t, std::size_t idx) {
       a.values.emplace_back();
       for (auto& c : cols) a.values.back().push_back(c[i]);
     }
+    // A key's list may repeat a value; two steps equal in every key may not.
+    auto same = [&](std::size_t i, std::size_t j) {
+      for (auto& c : cols)
+        if (plain_value(c[i]) != plain_value(c[j])) return false;
+      return true;
+    };
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (same(i, j))
+          throw SceneError(at + ".zip", "steps " + std::to_string(j) + " and " + std::to_string(i) +
+                                            " have the same value in every key");
   } else {
     if (t.contains("key")) {
       a.keys.push_back(need_string(*t.get("key"), at + ".key"));
