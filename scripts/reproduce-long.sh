@@ -4,7 +4,7 @@
 # this script resumes them where they stopped (a sweep skips its finished points and resumes an
 # interrupted one from its checkpoint; docs/sweeps.md). docs/reproduction.md says what they make.
 #
-#   scripts/reproduce-long.sh --install   # copy build/chutelab and scenes/converged/ to $ROOT first
+#   scripts/reproduce-long.sh --install   # copy build/chutelab and scenes/converged/ to $ROOT, then start
 #   scripts/reproduce-long.sh             # (re)start the lanes that are not running
 #   scripts/reproduce-long.sh --status    # what each lane is doing
 #   scripts/reproduce-long.sh --stop      # SIGTERM to the sweeps: runs checkpoint and stop
