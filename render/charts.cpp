@@ -134,6 +134,14 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
       pts->SetMarkerSize(c.marker > 0 ? c.marker : std::max(6.0f, fs * 0.6f));
       pts->SetLabel(c.label);
       pts->SetLegendVisibility(!c.label.empty());
+      if (c.hollow) {  // a white disc inside the marker: a ring (VTK's markers are filled)
+        auto* inner = vtkPlotPoints::SafeDownCast(chart->AddPlot(vtkChart::POINTS));
+        inner->SetInputData(t, "x", "y");
+        inner->SetColor(255, 255, 255, 255);
+        inner->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+        inner->SetMarkerSize(0.55f * std::max(6.0f, fs * 0.6f));
+        inner->SetLegendVisibility(false);
+      }
     }
   }
   // Markers at the ends of a scatter would be cut in half by the axes: pad the x range.

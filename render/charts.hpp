@@ -16,6 +16,7 @@ struct Curve {
   std::string label;            // legend entry ("" = not in the legend)
   Rgb colour{0, 0, 0};
   bool line = true, points = false;
+  bool hollow = false;          // points drawn as rings (a run left out of the verdicts: not steady)
   float width = 2.0f;
   float marker = 0.0f;          // marker size in pixels (0 = from the font size)
   std::vector<double> lo, hi;   // optional shaded band (same x), e.g. y ± error

@@ -254,11 +254,19 @@ Figure parameter_figure(const std::vector<RunData>& runs, const std::string& par
   f.columns = std::min<int>(3, std::max<int>(1, int(quantities.size())));
   f.title = "depth averages (" + fmt(r.lo, "%.2g") + " H ≤ z ≤ " + fmt(r.hi, "%.2g") + " H) of " +
             std::to_string(runs.size()) + " runs against " + quantity_title(parameter);
+  // An adaptive run whose relaxation reached its longest duration never became steady: drawn
+  // hollow, apart from the others (docs/reproduction.md leaves it out of every verdict).
+  auto unsteady = [](const RunData& run) {
+    const auto& s = run.summary;
+    if (!s.contains("stopping") || !s["stopping"].contains("relax")) return false;
+    const auto& relax = s["stopping"]["relax"];
+    return relax.value("until", "") == "relaxed" && relax.value("ended_by", "") == "duration";
+  };
   for (const auto& q : quantities) {
-    std::vector<std::pair<double, double>> pts;
+    std::vector<std::pair<double, double>> pts, hollow;
     for (const auto& run : runs) {
       const double x = summary_number(run.summary, parameter), y = run_quantity(run, q, r);
-      if (std::isfinite(x) && std::isfinite(y)) pts.push_back({x, y});
+      if (std::isfinite(x) && std::isfinite(y)) (unsteady(run) ? hollow : pts).push_back({x, y});
     }
     std::sort(pts.begin(), pts.end());
     Panel p;
@@ -271,6 +279,15 @@ Figure parameter_figure(const std::vector<RunData>& runs, const std::string& par
     c.points = true;
     for (auto& [x, y] : pts) c.x.push_back(x), c.y.push_back(y);
     p.curves.push_back(c);
+    if (!hollow.empty()) {
+      Curve h = c;
+      h.x.clear(), h.y.clear();
+      h.hollow = true;
+      h.label = "not steady (longest relaxation reached)";
+      for (auto& [x, y] : hollow) h.x.push_back(x), h.y.push_back(y);
+      p.curves.push_back(h);
+      p.legend = true;
+    }
     f.panels.push_back(p);
   }
   return f;

@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """Checks the paper's statements against the reproduction sweeps (docs/reproduction.md).
 
-Usage: python3 scripts/reproduction_check.py SWEEPS_DIR [--costs]
+Usage: python3 scripts/reproduction_check.py SWEEPS_DIR [--costs] [--layout converged]
 SWEEPS_DIR holds the output folders of the sweeps in scenes/reproduction/ (one folder per sweep
 file, named after it: mu_effect/, profiles_theta/, ...), as `chutelab sweep FILE --out DIR/NAME`
-writes them. Prints one markdown table row per statement: figure, statement, what was measured,
-verdict. Standard library only; it reads the sweeps' table.csv and each run's profiles.csv.
+writes them. With --layout converged it holds those of scenes/converged/ under their sweep names
+(fig02-phase-diagram/, fig08-10-mu/, ...: `chutelab reproduce` and scripts/reproduce-long.sh).
+Prints one markdown table row per statement: figure, statement, what was measured, verdict.
+Verdicts are drawn only from runs that settled (adaptive runs whose relaxation reached its longest
+duration, `settled = not_relaxed`, are left out and counted in a caveat row). Standard library
+only; it reads the sweeps' table.csv and each run's profiles.csv.
 """
 import csv
 import math
@@ -22,16 +26,33 @@ def num(v):
         return math.nan
 
 
+# Folder (and row filter) of each sweep the statements read, per layout.
+CONVERGED = "converged" in sys.argv[sys.argv.index("--layout") + 1:sys.argv.index("--layout") + 2] if "--layout" in sys.argv else False
+FOLDERS = {"phase_diagram": ("fig02-phase-diagram", None), "profiles_theta": ("fig03-07a-theta", None),
+           "profiles_height": ("fig03-07b-height", None), "profiles_stiffness": ("fig03-07c-stiffness", None),
+           "mu_effect": ("fig08-10-mu", lambda r: num(r.get("theta_deg")) == 27.5),
+           "mu_angles": ("fig08-10-mu", lambda r: num(r.get("theta_deg")) != 27.5),
+           "mu_effect_k0-10": ("fig08-10-mu-k0-10", None)}
+EXCLUDED = {}  # sweep -> points left out because they never settled
+
+
+def folder(sweep):
+    return FOLDERS[sweep][0] if CONVERGED and sweep in FOLDERS else sweep
+
+
 def table(sweep):
-    p = os.path.join(ROOT, sweep, "table.csv")
+    p = os.path.join(ROOT, folder(sweep), "table.csv")
     if not os.path.exists(p):
         return []
+    keep = FOLDERS[sweep][1] if CONVERGED and sweep in FOLDERS else None
     with open(p) as f:
-        return [r for r in csv.DictReader(f) if r.get("status") == "ok"]
+        rows_ = [r for r in csv.DictReader(f) if r.get("status") == "ok" and (keep is None or keep(r))]
+    EXCLUDED[sweep] = [r["point"] for r in rows_ if r.get("settled") == "not_relaxed"]
+    return [r for r in rows_ if r.get("settled") != "not_relaxed"]
 
 
 def profile(sweep, point):
-    p = os.path.join(ROOT, sweep, point, "profiles.csv")
+    p = os.path.join(ROOT, folder(sweep), point, "profiles.csv")
     cols = {}
     if not os.path.exists(p):
         return cols
@@ -72,7 +93,7 @@ def monotone(xs, sign):
 pd = table("phase_diagram")
 if pd:
     ts = []
-    p = os.path.join(ROOT, "phase_diagram", "theta_stop.csv")
+    p = os.path.join(ROOT, folder("phase_diagram"), "theta_stop.csv")
     if os.path.exists(p):
         with open(p) as f:
             ts = [(num(r["H"]), num(r["theta_stop"])) for r in csv.DictReader(f)]
@@ -256,7 +277,9 @@ RATE, K_REF, EXPONENT = 20.7e6, 5.6e4, 0.086  # the engine's single-core rate (s
 costs = []
 for sweep, fig in [("phase_diagram", "Fig. 2"), ("profiles_theta", "Figs. 3-7 (a)"), ("profiles_height", "Figs. 3-7 (b)"),
                    ("profiles_stiffness", "Figs. 3-7 (c)"), ("mu_effect", "Figs. 8-9, 10"), ("mu_angles", "Fig. 10")]:
-    p = os.path.join(ROOT, sweep, "table.csv")
+    if CONVERGED and sweep == "mu_angles":
+        continue  # the same folder as mu_effect
+    p = os.path.join(ROOT, folder(sweep), "table.csv")
     if not os.path.exists(p):
         continue
     with open(p) as f:
@@ -272,11 +295,33 @@ for sweep, fig in [("phase_diagram", "Fig. 2"), ("profiles_theta", "Figs. 3-7 (a
         key = r.get("regime") or r.get("flow") or r.get("status")
         regimes[key] = regimes.get(key, 0) + 1
     ok = sum(1 for r in all_rows if r.get("status") == "ok")
-    costs.append(f"| {fig} | `scenes/reproduction/{sweep}.toml` | {ok} of {len(all_rows)} | {fmt(wall / 60, 3)} min (sum over runs) "
+    costs.append(f"| {fig} | `{folder(sweep) if CONVERGED else 'scenes/reproduction/' + sweep + '.toml'}` | {ok} of {len(all_rows)} | {fmt(wall / 60, 3)} min (sum over runs) "
                  f"| {fmt(cpu / 60, 2)} min | " + ", ".join(f"{v} {k}" for k, v in sorted(regimes.items())) + " |")
 if "--costs" in sys.argv:
     print("\n".join(costs))
     sys.exit(0)
+
+# ---- at k0/10: where the μ-paradox minimum sits for stiffer grains ----------------------------
+mk = by(table("mu_effect_k0-10"), "mu")
+if mk:
+    for key, name, fig in [("averages.vx", "⟨V_x⟩", "8b (k0/10)"), ("averages.T", "⟨T⟩", "8c (k0/10)")]:
+        ms_ = [num(r["mu"]) for r in mk]
+        v = [num(r[key]) for r in mk]
+        e = [num(r[key.replace("averages.", "averages_err.")]) for r in mk]
+        i = min(range(len(v)), key=lambda j: v[j])
+        after = max(v[i:])
+        j = v.index(after)
+        sig = math.hypot(e[i], e[j])
+        state(fig, f"{name} lowest near μ = 0.5 and rising beyond (stiffer grains)",
+              ", ".join(f"{fmt(m, 2)}: {fmt(x)}±{fmt(s_, 1)}" for m, x, s_ in zip(ms_, v, e)) +
+              f"; minimum at μ = {fmt(ms_[i], 2)}, rise after it {fmt(after - v[i])} = {fmt((after - v[i]) / sig if sig > 0 else math.nan, 2)} σ",
+              ("supported" if 0.3 <= ms_[i] <= 0.7 else f"partly: the minimum is at μ = {fmt(ms_[i], 2)}")
+              if after - v[i] > 2 * sig and i < len(v) - 1 else False)
+
+for sweep, pts in EXCLUDED.items():
+    if pts:
+        rows.append(f"| {sweep} | (excluded) | {len(pts)} run(s) never relaxed within their longest relaxation and are left out of "
+                    f"every verdict: {', '.join(pts)} | — |")
 
 print("| fig. | the paper says | this reproduction measured | verdict |")
 print("|---|---|---|---|")

@@ -142,7 +142,7 @@ TEST(SteadyTrend, SustainedFlowNeedsTimeAndNoFall) {
 #include "measure_fixtures.hpp"
 
 namespace {
-std::string adaptive_protocol(double theta) {
+std::string adaptive_protocol(double theta, const std::string& relax_until = "relaxed") {
   std::ostringstream o;
   o << R"([profiles]
 converge_tol = 0.2
@@ -153,6 +153,8 @@ trend_block = 2.0
 trend_horizon = 20.0
 trend_tol = 0.1
 arrest_decay_window = 10.0
+flow_window = 30.0
+flow_tol = 0.2
 [[stage]]
 name = "erase"
 theta_deg = 40.0
@@ -162,7 +164,7 @@ name = "relax"
 theta_deg = )" << theta << R"(
 duration = 300.0
 min_duration = 30.0
-until = "relaxed"
+until = ")" << relax_until << R"("
 [[stage]]
 name = "measure"
 theta_deg = )" << theta << R"(
@@ -206,4 +208,18 @@ TEST(AdaptiveRun, APileBelowThresholdEndsAsArrested) {
   // Arrest is judged from min_duration on, and a decay window later at the earliest.
   EXPECT_GE(s["stopping"]["relax"]["time"].get<double>(), 30.0 - 1e-9);
   EXPECT_LT(s["stopping"]["relax"]["time"].get<double>(), 100.0);
+}
+
+TEST(AdaptiveRun, DecidedEndsAtArrestOrASustainedFlow) {
+  const std::string pile = chute::testing::cached_run("decided-pile", chute::testing::tiny_chute(4.0, adaptive_protocol(15.0, "decided")));
+  const std::string flow = chute::testing::cached_run("decided-flow", chute::testing::tiny_chute(6.0, adaptive_protocol(26.0, "decided")));
+  ASSERT_FALSE(pile.empty());
+  ASSERT_FALSE(flow.empty());
+  const auto p = chute::testing::read_json(pile + "/summary.json"), f = chute::testing::read_json(flow + "/summary.json");
+  EXPECT_EQ(p["stopping"]["relax"]["ended_by"], "arrested") << p["stopping"].dump();
+  EXPECT_EQ(f["stopping"]["relax"]["ended_by"], "flowing") << f["stopping"].dump();
+  // A sustained flow needs a full flow window in the stage; an arrest a decay window.
+  EXPECT_GE(f["stopping"]["relax"]["time"].get<double>(), 30.0 - 1e-9);
+  EXPECT_LT(f["stopping"]["relax"]["time"].get<double>(), 300.0);
+  EXPECT_GT(f["final_kinetic_energy"].get<double>() / f["N_flowing"].get<double>(), 1e-3);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "studies/sweep/sweep_chain.hpp"
@@ -165,6 +166,22 @@ TEST(SweepChain, WarmStartsFromTheRightPointResumesMidChainAndMpiAgrees) {
     auto s = summary_of(out / "mu0.3_theta28");
     s["interrupted"] = true;
     write(out / "mu0.3_theta28" / "summary.json", s.dump());
+  }
+  // A finished run written by a binary that had one scene key less (here: trend_z, at its
+  // default) is the same scene, not a changed one: it is skipped.
+  {
+    std::istringstream in(read(out / "mu0.5_theta30" / "scene.toml"));
+    std::string line, text;
+    bool dropped = false;
+    while (std::getline(in, line)) {
+      if (line.rfind("trend_z", 0) == 0) {
+        dropped = true;
+        continue;
+      }
+      text += line + "\n";
+    }
+    ASSERT_TRUE(dropped);
+    write(out / "mu0.5_theta30" / "scene.toml", text);
   }
   ASSERT_EQ(sh(sweep + " --jobs 2 --out " + out.string(), &log), 0) << log;
   EXPECT_NE(log.find("2 to run, 4 finished before"), std::string::npos) << log;

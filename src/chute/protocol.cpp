@@ -20,6 +20,7 @@ StageEnd stage_end_from_string(const std::string& s) {
   if (s == "converged") return StageEnd::Converged;
   if (s == "relaxed") return StageEnd::Relaxed;
   if (s == "measured") return StageEnd::Measured;
+  if (s == "decided") return StageEnd::Decided;
   throw std::invalid_argument("unknown stage end condition '" + s + "'");
 }
 
@@ -31,6 +32,7 @@ const char* to_string(StageEnd e) {
     case StageEnd::Converged: return "converged";
     case StageEnd::Relaxed: return "relaxed";
     case StageEnd::Measured: return "measured";
+    case StageEnd::Decided: return "decided";
   }
   return "?";
 }

@@ -8,7 +8,8 @@ namespace chute {
 
 // Relaxed: steady by the trend test (measure/steady_trend.hpp), or arrested.
 // Measured: every depth average converged (profiles.converge_tol), or arrested.
-enum class StageEnd { Duration, Arrested, Steady, Converged, Relaxed, Measured };
+// Decided: arrested for good, or a sustained flow (θ_stop brackets).
+enum class StageEnd { Duration, Arrested, Steady, Converged, Relaxed, Measured, Decided };
 
 struct Stage {
   std::string name;

@@ -19,6 +19,8 @@ void add_sweep_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   c->add_option("--fidelity", a->fidelity, "Replace the file's fidelity by a preset: fast, paper or preview");
   c->add_flag("--dry-run,-n", a->dry_run, "Validate every point and print what would run and its cost");
+  c->add_flag("--collect", a->collect, "Write the table, figure data and plots of the finished points only (also while "
+                                       "the sweep runs); run nothing");
   c->add_flag("--force", a->force, "Rerun every point from scratch, finished ones too");
   c->add_flag("--quiet,-q", a->quiet, "Only failures and the final line");
   c->callback([a] {

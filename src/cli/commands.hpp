@@ -17,5 +17,6 @@ void add_live_command(CLI::App& app);   // live
 void add_serve_command(CLI::App& app);  // serve (the classroom's web page)
 void add_sweep_command(CLI::App& app);  // sweep
 void add_tradeoff_command(CLI::App& app);  // tradeoff (cmd_tradeoff.cpp)
+void add_reproduce_command(CLI::App& app);  // reproduce (cmd_reproduce.cpp)
 
 }  // namespace chute

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   chute::add_demo_commands(app);
   chute::add_sweep_command(app);
   chute::add_tradeoff_command(app);
+  chute::add_reproduce_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -75,8 +75,9 @@ std::vector<KeySpec> make_schema() {
       {"stage[].until", K::String, "\"duration\"", 0, 0, "",
        "Custom stage: end condition: the full duration, or earlier once the flow is arrested "
        "or steady, or once the averages have converged (profiles.converge_tol); relaxed: steady by "
-       "the trend test (regime.trend_*) or arrested; measured: converged or arrested",
-       {"duration", "arrested", "steady", "converged", "relaxed", "measured"}},
+       "the trend test (regime.trend_*) or arrested; measured: converged or arrested; decided: arrested "
+       "for good or a sustained flow (regime.flow_*)",
+       {"duration", "arrested", "steady", "converged", "relaxed", "measured", "decided"}},
       {"stage[].min_duration", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
        "Custom stage: its end condition is not judged before this time in the stage", {}, false},
       // ---- neighbour lists ----
@@ -128,6 +129,12 @@ std::vector<KeySpec> make_schema() {
        "Time over which the kinetic energy is averaged for the arrest test"},
       {"regime.arrest_decay_window", K::Number, "20.0", 0.0, 1e6, "sqrt(d/g)",
        "until = \"relaxed\": arrest counts only when the kinetic energy has not risen over this window (not a pause)", {}, false},
+      {"regime.flow_window", K::Number, "100.0", 1.0, 1e7, "sqrt(d/g)",
+       "until = \"decided\": a flow is sustained once its kinetic energy over this trailing window is steady or rising", {}, false},
+      {"regime.flow_tol", K::Number, "0.05", 0.0, 10.0, "",
+       "until = \"decided\": the kinetic energy may fall at most this fraction per trend_horizon for a sustained flow", {}, false},
+      {"regime.flow_ke", K::Number, "1e-3", 0.0, 1e6, "m g d",
+       "until = \"decided\": a sustained flow has more kinetic energy per flowing grain than this", {}, false},
       {"regime.trend_window", K::Number, "150.0", 1.0, 1e7, "sqrt(d/g)",
        "until = \"relaxed\": trailing window of the trend test (measure/steady_trend.hpp)", {}, false},
       {"regime.trend_block", K::Number, "10.0", 0.01, 1e6, "sqrt(d/g)",

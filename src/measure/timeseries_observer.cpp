@@ -75,6 +75,12 @@ bool TimeSeriesObserver::arrested_for_good_now(double now) const {
          arrested_for_good(series_.t, series_.ke, now, p);
 }
 
+bool TimeSeriesObserver::sustained_now(double now) const {
+  FlowParams p = opt_.flow;
+  p.min_time = std::max(p.min_time, p.trend.window);  // the window lies inside the stage
+  return flow_sustained(series_.t, series_.ke, stage_start_, now, p);
+}
+
 namespace {
 // Relaxation and measurement time used, the longest allowed and what ended them: the stage
 // before the last and the last stage of the protocol (erase, relax, measure).

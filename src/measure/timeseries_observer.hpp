@@ -15,6 +15,7 @@ struct TimeSeriesOptions {
   RegimeParams regime;
   TrendParams trend;          // the relaxation test of until = "relaxed" (steady_trend.hpp)
   double arrest_decay_window = 20.0;  // arrest for good: KE not rising over this (sqrt(d/g))
+  FlowParams flow;            // a sustained flow, for until = "decided"
   std::string run_dir;        // "" = write no files
 };
 
@@ -45,6 +46,8 @@ class TimeSeriesObserver : public Observer {
   TrendVerdict trend_now(double now, bool kinetic_energy) const;
   // Arrested for good, not paused (steady_trend.hpp), judged inside the current stage.
   bool arrested_for_good_now(double now) const;
+  // A sustained flow (steady_trend.hpp), judged inside the current stage.
+  bool sustained_now(double now) const;
 
  private:
   TimeSeriesOptions opt_;

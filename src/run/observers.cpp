@@ -78,6 +78,11 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
   to.regime = regime_params(scene);
   to.trend = trend_params(scene);
   to.arrest_decay_window = scene.num("regime.arrest_decay_window");
+  to.flow.min_time = scene.num("regime.flow_window");
+  to.flow.flow_ke = scene.num("regime.flow_ke");
+  to.flow.trend = to.trend;
+  to.flow.trend.window = scene.num("regime.flow_window");
+  to.flow.trend.tol = scene.num("regime.flow_tol");
   to.run_dir = run_dir;
   auto series = std::make_unique<TimeSeriesObserver>(to);
   const TimeSeriesObserver* series_ptr = series.get();
@@ -142,6 +147,9 @@ JudgeSpec make_stage_judge(const std::vector<std::unique_ptr<Observer>>& observe
       case StageEnd::Relaxed:
         if (ts != nullptr && ts->arrested_for_good_now(s.time)) return "arrested";
         return ts != nullptr && ts->relaxed_now(s.time) ? "relaxed" : "";
+      case StageEnd::Decided:
+        if (ts != nullptr && ts->arrested_for_good_now(s.time)) return "arrested";
+        return ts != nullptr && ts->sustained_now(s.time) ? "flowing" : "";
       case StageEnd::Measured:
         if (arrested) return "arrested";
         return prof != nullptr && prof->converged() ? "converged" : "";

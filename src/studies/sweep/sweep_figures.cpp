@@ -1,5 +1,7 @@
 #include "studies/sweep/sweep_figures.hpp"
 
+#include <fstream>
+
 #include "studies/sweep/sweep_plots.hpp"
 #include "io/run_folder.hpp"
 
@@ -7,17 +9,15 @@ namespace chute {
 
 namespace {
 
-// Legend text of a point: its axes' names and labels ("theta 24", "kn k0/100").
+// Legend text of a point: its axes' names and labels ("theta 24", "kn k0/100"); a point that
+// is not one of the axes' combinations (a bisection's run) is named by its folder.
 std::string legend(const SweepSpec& s, std::size_t point) {
+  const auto& idx = s.points[point].axis_index;
+  if (s.bisect.enabled || idx.size() != s.axes.size()) return s.points[point].name;
   std::string out;
-  std::size_t rest = point, stride = 1;
-  for (auto& a : s.axes) stride *= a.size();
-  for (auto& a : s.axes) {
-    stride /= a.size();
-    const std::size_t i = rest / stride;
-    rest %= stride;
+  for (std::size_t a = 0; a < s.axes.size(); ++a) {
     if (!out.empty()) out += ", ";
-    out += (a.name.empty() ? a.keys.front() : a.name) + " " + a.labels[i];
+    out += (s.axes[a].name.empty() ? s.axes[a].keys.front() : s.axes[a].name) + " " + s.axes[a].labels[idx[a]];
   }
   return out.empty() ? s.points[point].name : out;
 }
@@ -63,7 +63,15 @@ std::vector<std::string> make_sweep_figures(const SweepSpec& s, const std::vecto
                                             const std::vector<PointResult>& results, const std::string& out_dir,
                                             std::string* note) {
   std::vector<std::string> written;
-  const nlohmann::json fig = figure_description(s, results);
+  nlohmann::json fig = figure_description(s, results);
+  // A bisection's fit of θ_stop(H) (sweep_bisect.cpp writes it first): the plot draws it.
+  if (s.figure == SweepFigure::PhaseDiagram && s.bisect.enabled) {
+    std::ifstream f(out_dir + "/theta_stop_fit.json");
+    if (f) try {
+        fig["theta_stop_fit"] = nlohmann::json::parse(f);
+      } catch (const std::exception&) {
+      }
+  }
   write_text_atomic(out_dir + "/figure.json", fig.dump(2) + "\n");
   written.push_back("figure.json");
   SweepTable theta_stop, zeta;

@@ -22,6 +22,18 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
+// The run folder's scene is the point's scene: the same text, or (written by a binary whose
+// schema had fewer keys) the same scene once read with today's schema, every key it lacks at
+// its default. So adding a scene key does not make every finished run look changed.
+bool same_scene_as(const fs::path& stored, const std::string& resolved) {
+  if (read_text(stored) == resolved) return true;
+  try {
+    return Scene::from_file(stored.string(), {}).resolved_toml() == resolved;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 PointParams params_of(const Scene& sc, const ChuteConfig& c) {
   PointParams p;
   p.h = c.h_nominal;
@@ -90,49 +102,52 @@ std::string latest_checkpoint(const std::string& run_dir) {
   return best;
 }
 
+PointPlan plan_point(const SweepSpec& s, std::size_t i, const std::string& out_dir, bool force, int threads_per_run,
+                     const CostModel& cost) {
+  const SweepPoint& pt = s.points[i];
+  PointPlan pl;
+  try {
+    const Scene sc = Scene::from_file(s.base_scene, pt.sets);
+    const ChuteConfig c = chute_config(sc);
+    pl.resolved = sc.resolved_toml();
+    pl.params = params_of(sc, c);
+  } catch (const SceneError& e) {
+    pl.action = PointAction::Invalid;
+    pl.error = e.what();
+    return pl;
+  }
+  const PointParams& p = pl.params;
+  const double n = double(p.n_flowing) + cost.base_per_area_depth * p.base_depth * p.lx * p.ly;
+  const double steps = p.dt > 0 ? p.t_total / p.dt : 0;
+  const double rate = cost.rate * std::pow(p.k_n / cost.k_ref, cost.rate_exponent) * std::max(1, threads_per_run);
+  pl.est_particle_steps = n * steps;
+  pl.est_wall_s = pl.est_particle_steps / rate;
+
+  const fs::path dir = fs::path(out_dir) / pt.name;
+  const bool has_scene = fs::is_regular_file(dir / "scene.toml");
+  const bool same_scene = has_scene && same_scene_as(dir / "scene.toml", pl.resolved);
+  if (force) {
+    pl.action = PointAction::Run;
+    pl.note = "--force";
+  } else if (same_scene && summary_complete(dir.string())) {
+    pl.action = PointAction::Skip;
+  } else if (has_scene && !same_scene) {
+    pl.action = PointAction::Run;
+    pl.note = "its scene changed since it ran; rerun from scratch";
+  } else if (same_scene && !latest_checkpoint(dir.string()).empty()) {
+    pl.action = PointAction::Resume;
+    pl.note = "unfinished; continues " + fs::path(latest_checkpoint(dir.string())).filename().string();
+  } else {
+    pl.action = PointAction::Run;
+    if (fs::exists(dir)) pl.note = "unfinished, no checkpoint; rerun from scratch";
+  }
+  return pl;
+}
+
 std::vector<PointPlan> plan_sweep(const SweepSpec& s, const std::string& out_dir, bool force, int threads_per_run,
                                   const CostModel& cost) {
   std::vector<PointPlan> plans;
-  for (const auto& pt : s.points) {
-    PointPlan pl;
-    try {
-      const Scene sc = Scene::from_file(s.base_scene, pt.sets);
-      const ChuteConfig c = chute_config(sc);
-      pl.resolved = sc.resolved_toml();
-      pl.params = params_of(sc, c);
-    } catch (const SceneError& e) {
-      pl.action = PointAction::Invalid;
-      pl.error = e.what();
-      plans.push_back(pl);
-      continue;
-    }
-    const PointParams& p = pl.params;
-    const double n = double(p.n_flowing) + cost.base_per_area_depth * p.base_depth * p.lx * p.ly;
-    const double steps = p.dt > 0 ? p.t_total / p.dt : 0;
-    const double rate = cost.rate * std::pow(p.k_n / cost.k_ref, cost.rate_exponent) * std::max(1, threads_per_run);
-    pl.est_particle_steps = n * steps;
-    pl.est_wall_s = pl.est_particle_steps / rate;
-
-    const fs::path dir = fs::path(out_dir) / pt.name;
-    const bool has_scene = fs::is_regular_file(dir / "scene.toml");
-    const bool same_scene = has_scene && read_text(dir / "scene.toml") == pl.resolved;
-    if (force) {
-      pl.action = PointAction::Run;
-      pl.note = "--force";
-    } else if (same_scene && summary_complete(dir.string())) {
-      pl.action = PointAction::Skip;
-    } else if (has_scene && !same_scene) {
-      pl.action = PointAction::Run;
-      pl.note = "its scene changed since it ran; rerun from scratch";
-    } else if (same_scene && !latest_checkpoint(dir.string()).empty()) {
-      pl.action = PointAction::Resume;
-      pl.note = "unfinished; continues " + fs::path(latest_checkpoint(dir.string())).filename().string();
-    } else {
-      pl.action = PointAction::Run;
-      if (fs::exists(dir)) pl.note = "unfinished, no checkpoint; rerun from scratch";
-    }
-    plans.push_back(pl);
-  }
+  for (std::size_t i = 0; i < s.points.size(); ++i) plans.push_back(plan_point(s, i, out_dir, force, threads_per_run, cost));
   propagate_chain_reruns(s, plans);
   return plans;
 }

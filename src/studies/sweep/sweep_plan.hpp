@@ -42,6 +42,9 @@ struct CostModel {
   double base_per_area_depth = 1.31;  // base grains per d² of base per d of base.depth
 };
 
+// One point's plan: its scene validated, skip / resume / run from what its folder holds.
+PointPlan plan_point(const SweepSpec& s, std::size_t i, const std::string& out_dir, bool force, int threads_per_run,
+                     const CostModel& cost = {});
 // force: rerun every point from scratch (finished ones too).
 std::vector<PointPlan> plan_sweep(const SweepSpec& s, const std::string& out_dir, bool force, int threads_per_run,
                                   const CostModel& cost = {});

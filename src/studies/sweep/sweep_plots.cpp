@@ -12,6 +12,7 @@
 
 #include "render_error.hpp"
 #include "run_plots.hpp"
+#include "studies/sweep/theta_stop_fit.hpp"
 #include "style.hpp"
 #endif
 
@@ -31,6 +32,12 @@ std::string summary_parameter(const std::string& key) {
   if (key == "flow.theta_deg" || (key.rfind("stage[", 0) == 0 && key.find("theta_deg") != std::string::npos))
     return "theta_deg";
   return key;
+}
+
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
 }
 
 double cell_number(const SweepTable& t, std::size_t row, const std::string& col) {
@@ -73,6 +80,24 @@ Figure phase_diagram_figure(const nlohmann::json& fig, const std::vector<RunData
     stop.y.push_back(cell_number(ts, i, "H"));
   }
   p.curves = {flowing, arrested, undecided, stop};
+  // The fit of tan θ_stop(H) (a bisection's theta_stop_fit.json), as a line over the heights run.
+  if (fig.contains("theta_stop_fit") && fig["theta_stop_fit"].contains("theta1_deg")) {
+    const auto& j = fig["theta_stop_fit"];
+    ThetaStopFit fit;
+    fit.theta1 = j["theta1_deg"]["value"].get<double>();
+    fit.theta2 = j["theta2_deg"]["value"].get<double>();
+    fit.a = j["A_d"]["value"].get<double>();
+    Curve c;
+    c.label = "fit: θ1 = " + short_number(fit.theta1) + "°, θ2 = " + short_number(fit.theta2) + "°, A = " + short_number(fit.a) + " d";
+    c.colour = curve_colour(2);
+    double hmax = 0;
+    for (double h : stop.y) hmax = std::max(hmax, std::isfinite(h) ? h : 0.0);
+    for (double h = 1.0; h <= std::max(hmax, 10.0) * 1.1; h += 0.25) {
+      c.x.push_back(fit.at(h));
+      c.y.push_back(h);
+    }
+    p.curves.push_back(c);
+  }
   Figure f;
   f.title = fig.value("title", "");
   f.panels = {p};

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include "studies/sweep/sweep_run.hpp"
+#include "studies/sweep/sweep_bisect.hpp"
 #include "studies/sweep/sweep_chain.hpp"
 #include "studies/sweep/sweep_exec.hpp"
 #include "studies/sweep/sweep_figures.hpp"
@@ -82,6 +84,74 @@ nlohmann::json manifest(const SweepSpec& s, int threads) {
           {"threads_per_run", threads}, {"points", pts}};
 }
 
+// A sweep with [bisect]: its brackets (sweep_bisect.hpp), then the table and the figure of the
+// runs it made, theta_stop.csv and the fit.
+int run_bisection_sweep(const SweepSpec& spec, const ExecOptions& opts, int jobs, bool force, bool quiet,
+                        const std::string& out) {
+  const BisectRun r = run_bisections(spec, opts, std::size_t(jobs), force, [&](const std::string& line) {
+    if (!quiet) std::printf("%s\n", line.c_str()), std::fflush(stdout);
+  });
+  write_text_atomic(out + "/table.csv", build_table(r.runs, r.plans, r.results).csv());
+  if (const std::string cmp = compare_csv(r.runs, r.results); !cmp.empty()) write_text_atomic(out + "/compare.csv", cmp);
+  write_bisection_outputs(spec, r, out);  // before the figure: the plot draws the fit
+  std::string note;
+  make_sweep_figures(r.runs, r.plans, r.results, out, &note);
+  write_bisection_outputs(spec, r, out);  // theta_stop.csv with the brackets' status (the figure wrote its own)
+  std::size_t closed = 0, failed = 0;
+  for (auto& b : r.brackets) closed += b.status() == "bracketed";
+  for (auto& res : r.results) failed += res.status == "failed" || res.status == "invalid";
+  std::printf("sweep %s: %zu of %zu brackets closed, %zu runs (%zu failed); %s/theta_stop.csv, theta_stop_fit.json\n",
+              spec.name.c_str(), closed, r.brackets.size(), r.results.size(), failed, out.c_str());
+  if (stop_requested()) return 3;
+  return failed == 0 ? 0 : 1;
+}
+
+// --collect: the table, figure data and plots of what has finished (a running sweep's folder
+// too: its own table comes only at its end), without running or locking anything.
+int collect_finished(const SweepSpec& spec, const std::vector<PointPlan>& plans, const ExecOptions& opts,
+                     const std::string& out) {
+  if (!fs::is_directory(out)) {
+    std::fprintf(stderr, "error: --collect: no sweep folder '%s'\n", out.c_str());
+    return 2;
+  }
+  if (spec.bisect.enabled) {  // replay the finished runs' verdicts, start nothing
+    const BisectRun r = run_bisections(spec, opts, 1, false, [](const std::string&) {}, true);
+    write_text_atomic(out + "/table.csv", build_table(r.runs, r.plans, r.results).csv());
+    write_bisection_outputs(spec, r, out);
+    make_sweep_figures(r.runs, r.plans, r.results, out, nullptr);
+    write_bisection_outputs(spec, r, out);
+    std::printf("collected %zu finished runs of %zu brackets into %s\n", r.results.size(), r.brackets.size(), out.c_str());
+    return 0;
+  }
+  std::vector<PointResult> results = initial_results(spec, plans, out);
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (plans[i].action == PointAction::Run || plans[i].action == PointAction::Resume) results[i].error = "not finished yet";
+    done += plans[i].action == PointAction::Skip;
+  }
+  // Only the finished points go into the table and figures.
+  SweepSpec part = spec;
+  std::vector<PointPlan> part_plans;
+  std::vector<PointResult> part_results;
+  part.points.clear();
+  std::vector<long> index(plans.size(), -1);  // a finished point's index in `part`
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    if (plans[i].action == PointAction::Skip) {
+      index[i] = long(part.points.size());
+      part.points.push_back(spec.points[i]);
+      part_plans.push_back(plans[i]);
+      part_results.push_back(results[i]);
+    }
+  for (auto& p : part.points)
+    if (p.parent >= 0) p.parent = index[std::size_t(p.parent)];
+  part.chains.clear();
+  write_text_atomic(out + "/table.csv", build_table(part, part_plans, part_results).csv());
+  if (const std::string cmp = compare_csv(part, part_results); !cmp.empty()) write_text_atomic(out + "/compare.csv", cmp);
+  make_sweep_figures(part, part_plans, part_results, out, nullptr);
+  std::printf("collected %zu of %zu points (finished) into %s/table.csv\n", done, plans.size(), out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int run_sweep(const SweepArgs& a) {
@@ -115,7 +185,7 @@ int run_sweep(const SweepArgs& a) {
   }
   ExecOptions opts{self_executable(), out, threads};
   if (!root) {
-    if (!a.dry_run) mpi_work(spec, opts);
+    if (!a.dry_run && !a.collect && !spec.bisect.enabled) mpi_work(spec, opts);
     return 0;
   }
   // Until rank 0 coordinates, the other ranks wait for work: any early return releases them.
@@ -125,7 +195,7 @@ int run_sweep(const SweepArgs& a) {
     ~Release() {
       if (armed) mpi_release_workers(size);
     }
-  } release{mpi.size(), distributed && !a.dry_run};
+  } release{mpi.size(), distributed && !a.dry_run && !a.collect && !spec.bisect.enabled};
   if (mpi.active() && !distributed && !a.quiet) std::printf("note: one MPI rank: running locally\n");
   if (distributed && a.jobs != 1) std::fprintf(stderr, "note: under mpirun each rank runs one point at a time; --jobs is ignored\n");
 
@@ -135,6 +205,11 @@ int run_sweep(const SweepArgs& a) {
   for (auto& p : plans) invalid += p.action == PointAction::Invalid;
   if (a.dry_run) {
     print_plan(spec, plans, out, distributed ? mpi.size() : at_once, threads, cost);
+    if (spec.bisect.enabled)
+      std::printf("  bisection: each point above is one bracket of %s from %g down to %g, closed at %g wide: up to %d runs "
+                  "each (the first at the normal protocol, the others from the lowest angle seen flowing)\n",
+                  spec.bisect.name.c_str(), spec.bisect.from, spec.bisect.to, spec.bisect.width,
+                  2 + int(std::ceil(std::log2(std::max(1.0, (spec.bisect.from - spec.bisect.to) / spec.bisect.width)))));
     return invalid ? 2 : 0;
   }
   for (std::size_t i = 0; i < plans.size(); ++i)
@@ -144,6 +219,7 @@ int run_sweep(const SweepArgs& a) {
     std::fprintf(stderr, "error: sweep file %s: no point has a valid scene; nothing runs\n", a.file.c_str());
     return 2;
   }
+  if (a.collect) return collect_finished(spec, plans, opts, out);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) {
@@ -158,6 +234,12 @@ int run_sweep(const SweepArgs& a) {
   write_text_atomic(out + "/sweep.json", manifest(spec, threads).dump(2) + "\n");
   install_stop_handlers();
 
+  if (spec.bisect.enabled) {
+    if (distributed) std::fprintf(stderr, "note: a bisection runs on rank 0 only (one bracket per --jobs slot)\n");
+    const int rc = run_bisection_sweep(spec, opts, at_once, a.force, a.quiet, out);
+    ::close(lock);
+    return rc;
+  }
   std::vector<PointResult> results = initial_results(spec, plans, out);
   std::deque<std::size_t> pending;
   std::size_t reused = 0;

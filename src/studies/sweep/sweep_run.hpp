@@ -11,6 +11,7 @@ struct SweepArgs {  // the command line of `chutelab sweep`
   int jobs = 1;
   int threads = 0;  // per run; 0 = the cores this process may use / runs at once
   bool dry_run = false, force = false, quiet = false;
+  bool collect = false;  // write the table and figures of the finished points only; run nothing
 };
 
 // Returns the exit code: 0 all points ok, 1 some failed, 2 bad input (the file, no valid

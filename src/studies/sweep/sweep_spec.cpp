@@ -154,6 +154,31 @@ std::vector<std::string> axis_values(const toml::node& n, const std::string& sho
   return out;
 }
 
+// [bisect] (sweep_bisect.hpp): the keys that hold the angle, the range and the final width.
+BisectSpec parse_bisect(const toml::node* n) {
+  BisectSpec b;
+  if (!n) return b;
+  auto t = n->as_table();
+  if (!t) throw SceneError("bisect", "must be a table: [bisect] keys = [...], from, to, width");
+  check_known(*t, "bisect.", "bisect.");
+  b.enabled = true;
+  auto arr = (*t)["keys"].as_array();
+  if (!arr || arr->empty()) throw SceneError("bisect.keys", "must be a list of the scene keys that hold the angle");
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::string shown = "bisect.keys[" + std::to_string(i) + "]";
+    b.keys.push_back(need_string(*arr->get(i), shown));
+    check_scene_key(b.keys.back(), shown + " = \"" + b.keys.back() + "\"");
+  }
+  if (t->contains("name")) b.name = need_string(*t->get("name"), "bisect.name");
+  if (!is_folder_safe(b.name)) throw SceneError("bisect.name", "value \"" + b.name + "\" must use only letters, digits and . _ + -");
+  if (t->contains("from")) b.from = need_number(*t->get("from"), "bisect.from");
+  if (t->contains("to")) b.to = need_number(*t->get("to"), "bisect.to");
+  if (t->contains("width")) b.width = need_number(*t->get("width"), "bisect.width");
+  if (!(b.from > b.to)) throw SceneError("bisect.from", "value " + fmt_number(b.from) + " must be above bisect.to = " + fmt_number(b.to));
+  if (!(b.width > 0)) throw SceneError("bisect.width", "value " + fmt_number(b.width) + " must be positive");
+  return b;
+}
+
 // chain = true (optionally start = one of the values): a continuation chain (sweep_chain.hpp).
 void parse_chain(const toml::table& t, const std::string& at, SweepAxis& a) {
   if (t.contains("chain")) {
@@ -407,6 +432,14 @@ SweepSpec parse(const toml::table& t, const std::string& dir, const std::string&
     s.fixed.push_back(k + "=" + v);
   }
   parse_plot(s, t.get("plot"));
+  s.bisect = parse_bisect(t.get("bisect"));
+  for (auto& k : s.bisect.keys) {
+    if (varied.count(k)) throw SceneError("bisect.keys", k + " is also varied; the bisection sets it");
+    for (auto& [fk, fv] : fixed)
+      if (fk == k) throw SceneError("bisect.keys", k + " is also in [set]; the bisection sets it");
+  }
+  for (std::size_t i = 0; s.bisect.enabled && i < s.axes.size(); ++i)
+    if (s.axes[i].chain) throw SceneError("vary[" + std::to_string(i) + "].chain", "a bisection runs its own chains; remove chain");
 
   // Overrides in order: fidelity, then [set], then the point's values (later ones win).
   s.stage_names = base_stage_names(s.base_scene);
@@ -456,6 +489,12 @@ const std::vector<SweepKey>& sweep_keys() {
       {"vary[].range.step", "number", "Spacing, positive"},
       {"vary[].name", "string", "Short name in point folder names (default: H, theta, mu, kn, ... or the key's last part)"},
       {"vary[].labels", "list of strings", "Text of each value in folder names and legends (default: the value)"},
+      {"bisect", "table", "θ_stop by bisection instead of a grid: for every [[vary]] point, the angle below which the flow stops"},
+      {"bisect.keys", "list of strings", "The scene keys that hold the angle (the θ of every stage)"},
+      {"bisect.name", "string", "Name of the angle in run folder names (default theta)"},
+      {"bisect.from", "number", "The steepest angle, where the flow must run (default 30)"},
+      {"bisect.to", "number", "The lowest angle considered (default 16)"},
+      {"bisect.width", "number", "Width of the final bracket: θ_stop to ± width/2 (default 0.5)"},
       {"vary[].chain", "boolean", "A continuation chain: the points run in order, each from the previous one's final state (no erase stage)"},
       {"vary[].start", "number", "Chains: the value the chain starts from, running outward from it (default: the largest value, running down)"},
       {"plot", "table", "What the overlay plots show"},

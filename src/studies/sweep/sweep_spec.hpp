@@ -43,6 +43,16 @@ struct PlotSpec {
   std::vector<std::pair<std::string, std::string>> select;  // (vary key, value text)
 };
 
+// [bisect]: θ_stop brackets instead of a grid of angles (sweep_bisect.hpp).
+struct BisectSpec {
+  bool enabled = false;
+  std::vector<std::string> keys;  // scene keys set to the angle (the θ of every stage that has one)
+  std::string name = "theta";     // in point names: <vary point>_<name><angle>
+  double from = 30.0;             // the steepest angle: where the flow must be running
+  double to = 16.0;               // the lowest angle considered
+  double width = 0.5;             // the bracket's final width (θ_stop to ± width / 2)
+};
+
 struct SweepSpec {
   std::string path;          // the sweep file
   std::string name, description;
@@ -52,6 +62,7 @@ struct SweepSpec {
   std::vector<std::string> fixed;  // [set] as key=value
   std::vector<SweepAxis> axes;
   PlotSpec plot;
+  BisectSpec bisect;
   std::vector<SweepPoint> points;
   std::vector<std::string> stage_names;           // the base scene's [[stage]] names (empty: protocol.*)
   std::vector<std::vector<std::size_t>> chains;   // point indices in run order (sweep_chain.hpp)

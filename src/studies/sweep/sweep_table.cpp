@@ -118,19 +118,21 @@ std::optional<double> summary_at(const nlohmann::json& summary, const std::vecto
 std::string settled_state(const nlohmann::json& sum) {
   if (!sum.is_object() || !sum.contains("stopping") || !sum["stopping"].contains("relax")) return "";
   const auto& relax = sum["stopping"]["relax"];
-  if (relax.value("until", "") != "relaxed") return "";
+  const std::string until = relax.value("until", "");
+  if (until != "relaxed" && until != "decided") return "";
   const std::string how = relax.value("ended_by", "");
   const std::string measure = sum["stopping"].contains("measure") ? sum["stopping"]["measure"].value("ended_by", "") : "";
   if (how == "arrested" || measure == "arrested") return "arrested";
   if (how == "relaxed") return "relaxed";
-  return "not_relaxed";  // the relaxation reached its longest duration: not steady, not arrested
+  if (how == "flowing") return "flowing";  // decided: a sustained flow
+  return until == "decided" ? "undecided" : "not_relaxed";  // the longest duration was reached
 }
 
 std::string flow_state(const nlohmann::json& sum) {
   if (!sum.is_object()) return "";
   // Adaptive runs: decided by what ended the relaxation (the trend test, or arrest for good).
   if (const std::string st = settled_state(sum); !st.empty())
-    return st == "arrested" ? "arrested" : st == "relaxed" ? "flowing" : "undecided";
+    return st == "arrested" ? "arrested" : st == "relaxed" || st == "flowing" ? "flowing" : "undecided";
   std::string verdict;
   if (sum.contains("regime")) {
     const auto& r = sum["regime"];

@@ -33,7 +33,9 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
 // that ended because the flow arrested, else the final kinetic energy per flowing grain.
 // "" without a summary.
 std::string flow_state(const nlohmann::json& summary);
-// Adaptive runs (relax stage until = "relaxed"): "relaxed", "arrested" or "not_relaxed"; "" otherwise.
+// Adaptive runs (relax stage until = "relaxed" or "decided"): "relaxed", "flowing" (decided: a
+// sustained flow), "arrested", "not_relaxed" or "undecided" (the longest duration was reached);
+// "" for other runs.
 std::string settled_state(const nlohmann::json& summary);
 
 // A number in the summary at a path ({"averages", "zeta"}); an object there gives its "value"

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Copies the compact results of the long runs (scripts/reproduce-long.sh) into
+# docs/reproduction/converged/<sweep>/: table.csv, figure.json, theta_stop.csv,
+# theta_stop_fit.json, zeta.csv and plots/*.png — never the run folders. A sweep still running is
+# collected first (`chutelab sweep --collect`: the table and figures of its finished points).
+#
+#   scripts/publish-reproduction.sh [BINARY]    # default build/chutelab
+set -euo pipefail
+ROOT=${REPRO_RUNS:-/work/repro-runs}
+REPO=$(cd "$(dirname "$0")/.." && pwd)
+BIN=${1:-$REPO/build/chutelab}
+DEST=$REPO/docs/reproduction/converged
+declare -A FILE=(
+  [fig02-phase-diagram]=fig02_phase_diagram.toml [fig03-07a-theta]=fig03-07a_theta.toml
+  [fig03-07b-height]=fig03-07b_height.toml [fig03-07c-stiffness]=fig03-07c_stiffness.toml
+  [fig08-10-mu]=fig08-10_mu.toml [fig08-10-mu-k0-10]=fig08-10_mu_k0-10.toml [validation]=validation.toml
+)
+for dir in "${!FILE[@]}"; do
+  [ -d "$ROOT/$dir" ] || continue
+  scene=$ROOT/scenes/${FILE[$dir]}
+  [ -f "$scene" ] || scene=$REPO/scenes/converged/${FILE[$dir]}
+  nice "$BIN" sweep "$scene" --out "$ROOT/$dir" --collect --threads-per-run 1 || continue
+  mkdir -p "$DEST/$dir/plots"
+  for f in table.csv figure.json theta_stop.csv theta_stop_fit.json zeta.csv; do
+    [ -f "$ROOT/$dir/$f" ] && cp "$ROOT/$dir/$f" "$DEST/$dir/"
+  done
+  cp "$ROOT/$dir"/plots/*.png "$DEST/$dir/plots/" 2>/dev/null || true
+done
+python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
+[ -f "$ROOT/validation/table.csv" ] && python3 "$REPO/scripts/validation_table.py" "$ROOT/validation" > "$DEST/validation.md" || true
+du -sh "$DEST"
