@@ -32,10 +32,10 @@ LANE_A=(
 # lane B: the validation of the stopping rule, then the profile figures, then Fig. 2
 LANE_B=(
   "validation.toml validation"          # 6 adaptive runs + 300 τ continuations (H = 20)
+  "fig02_phase_diagram.toml fig02-phase-diagram"  # theta_stop(H) by bisection, 7 heights
   "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
   "fig03-07b_height.toml fig03-07b-height"        # H = 15 ... 50, fresh starts
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
-  "fig02_phase_diagram.toml fig02-phase-diagram"  # theta_stop(H) by bisection
 )
 
 run_lane() {  # name, then "file folder" entries
@@ -64,7 +64,8 @@ case "${1:-}" in
       exit 2
     fi
     install -m 755 "$REPO/build/chutelab" "$BIN.tmp" && mv "$BIN.tmp" "$BIN"
-    mkdir -p "$SCENES" && cp "$REPO"/scenes/converged/*.toml "$SCENES/"
+    mkdir -p "$SCENES" "$ROOT/scripts" && cp "$REPO"/scenes/converged/*.toml "$SCENES/"
+    cp "$REPO"/scripts/reproduction_check.py "$REPO"/scripts/validation_table.py "$ROOT/scripts/"
     git -C "$REPO" rev-parse HEAD > "$ROOT/bin/COMMIT"
     echo "installed $BIN and $SCENES from $(cat "$ROOT/bin/COMMIT")"
     ;;
