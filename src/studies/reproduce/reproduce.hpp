@@ -19,14 +19,17 @@ struct FigureJob {
 };
 const std::vector<FigureJob>& paper_figures();
 
-// What a run of the adaptive protocol costs, in simulated time, for the dry run's estimate:
-// means measured on the first fast-fidelity runs of scenes/converged/ (docs/reproduction.md,
-// "Time to figure"). A point's relaxation and measurement never exceed their longest durations.
+// What a run of the adaptive protocol costs, in simulated time, for the dry run's estimate. The
+// relaxation and measurement times are those of the first fast-fidelity runs of scenes/converged/
+// (H = 20, θ = 27.5°; docs/reproduction.md, "Time to figure"): μ = 0.5 from the erase relaxed in
+// 589 τ, μ = 0.4 warm-started from it in 446 τ, both measured to 2 % in the minimum 100 τ. The
+// bisection's decision time is an estimate (no bisection run had finished). A point's
+// relaxation and measurement never exceed their longest durations.
 struct AdaptiveCost {
-  double relax_fresh = 450.0;   // sqrt(d/g) after the erase stage, to the trend test's verdict
-  double relax_warm = 300.0;    // from a neighbouring steady state (a chain's later points)
-  double measure = 150.0;       // to converge_tol = 2 %
-  double decide = 150.0;        // a bisection run: to arrest for good or a sustained flow
+  double relax_fresh = 590.0;   // sqrt(d/g) after the erase stage, to the trend test's verdict
+  double relax_warm = 450.0;    // from a neighbouring steady state (a chain's later points)
+  double measure = 100.0;       // to converge_tol = 2 %
+  double decide = 150.0;        // a bisection run: to arrest for good or a sustained flow (estimate)
 };
 
 struct ReproduceOptions {
