@@ -26,6 +26,13 @@ for dir in "${!FILE[@]}"; do
   done
   cp "$ROOT/$dir"/plots/*.png "$DEST/$dir/plots/" 2>/dev/null || true
 done
-python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
-[ -f "$ROOT/validation/table.csv" ] && python3 "$REPO/scripts/validation_table.py" "$ROOT/validation" > "$DEST/validation.md" || true
+# The statement and validation tables only once their sweeps have ended (a sweep's own table has
+# every point; a collected one only the finished points, and verdicts from a few points mislead).
+done_sweep() { ! grep -q ',not_run,\|,interrupted,' "$ROOT/$1/table.csv" 2>/dev/null && [ -f "$ROOT/$1/table.csv" ]; }
+if done_sweep fig08-10-mu || done_sweep fig03-07c-stiffness || done_sweep fig02-phase-diagram; then
+  python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
+fi
+if done_sweep validation; then
+  python3 "$REPO/scripts/validation_table.py" "$ROOT/validation" > "$DEST/validation.md" || true
+fi
 du -sh "$DEST"
