@@ -28,7 +28,8 @@ for dir in "${!FILE[@]}"; do
 done
 # The statement and validation tables only once their sweeps have ended (a sweep's own table has
 # every point; a collected one only the finished points, and verdicts from a few points mislead).
-done_sweep() { ! grep -q ',not_run,\|,interrupted,' "$ROOT/$1/table.csv" 2>/dev/null && [ -f "$ROOT/$1/table.csv" ]; }
+# (--collect rewrites table.csv with the finished points only, so ask the lanes' logs instead.)
+done_sweep() { grep -q "end ${FILE[$1]}: exit code [01]$" "$ROOT"/logs/lane-*.log 2>/dev/null; }
 if done_sweep fig08-10-mu || done_sweep fig03-07c-stiffness || done_sweep fig02-phase-diagram; then
   python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
 fi
