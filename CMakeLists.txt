@@ -47,46 +47,72 @@ if(CHUTELAB_MPI)
   find_package(MPI COMPONENTS C)
 endif()
 
-# The engine and everything that does not draw: model, engine, chute, measure, io.
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
-  src/model/*.cpp src/engine/*.cpp src/chute/*.cpp src/measure/*.cpp src/io/*.cpp)
-add_library(chutelab_core STATIC ${CORE_SOURCES})
-target_include_directories(chutelab_core PUBLIC src ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(chutelab_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
-target_compile_definitions(chutelab_core PUBLIC CHUTELAB_VERSION="${PROJECT_VERSION}"
-  CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# One library per layer (docs/architecture.md). A layer's headers reach only the layers above it:
+# each library's include path is a folder holding links to its own source folder, and it sees
+# the folders of the layers it links, nothing else. An #include that points up names a folder
+# that is not on the path, and the build fails there.
+#   chutelab_layer(NAME FOLDER [DEPS...]): library chutelab_NAME from src/FOLDER/*.cpp.
+function(chutelab_layer name folder)
+  set(root ${CMAKE_BINARY_DIR}/layers/${name})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/src/${folder} ${root}/${folder} SYMBOLIC)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${folder}/*.cpp)
+  list(REMOVE_ITEM sources ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+  if(sources)
+    add_library(chutelab_${name} STATIC ${sources})
+    target_include_directories(chutelab_${name} PUBLIC ${root})
+    target_link_libraries(chutelab_${name} PUBLIC ${ARGN})
+  else()
+    add_library(chutelab_${name} INTERFACE)
+    target_include_directories(chutelab_${name} INTERFACE ${root})
+    target_link_libraries(chutelab_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
 
-# Fuzzing build: the core library and one executable per target, nothing else.
+# What does not draw: the contact law's parts, the engine, the chute, measuring, files.
+chutelab_layer(model model Eigen3::Eigen)
+target_compile_definitions(chutelab_model INTERFACE CHUTELAB_VERSION="${PROJECT_VERSION}"
+  CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+chutelab_layer(engine engine chutelab_model OpenMP::OpenMP_CXX)
+chutelab_layer(chute chute chutelab_engine)
+chutelab_layer(measure measure chutelab_engine nlohmann_json::nlohmann_json)
+chutelab_layer(io io chutelab_measure tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
+target_include_directories(chutelab_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
+
+# Fuzzing build: the layers below the drawing and one executable per target, nothing else.
 if(CHUTELAB_FUZZ)
   file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
   foreach(src ${FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE chutelab_core)
+    target_link_libraries(${name} PRIVATE chutelab_io chutelab_chute)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
-  # The scene fuzzer also checks the scene -> configuration step of the app layer.
+  # The scene fuzzer also checks the scene -> configuration step of the run layer.
   target_sources(fuzz_scene PRIVATE src/run/configure.cpp)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/layers/run)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/src/run ${CMAKE_BINARY_DIR}/layers/run/run SYMBOLIC)
+  target_include_directories(fuzz_scene PRIVATE ${CMAKE_BINARY_DIR}/layers/run)
   add_executable(make_fuzz_corpus tests/fuzz/make_fuzz_corpus.cpp)
-  target_link_libraries(make_fuzz_corpus PRIVATE chutelab_core)
+  target_link_libraries(make_fuzz_corpus PRIVATE chutelab_io chutelab_chute)
   return()
 endif()
 
-# What a user looks at: VTK files, off-screen images, plots, movies.
+# What a user looks at: VTK files, off-screen images, plots, movies (headers included by name).
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
-if(RENDER_SOURCES)
-  add_library(chutelab_render STATIC ${RENDER_SOURCES})
-  target_include_directories(chutelab_render PUBLIC render)
-  target_link_libraries(chutelab_render PUBLIC chutelab_core ${VTK_LIBRARIES} OpenGL::EGL)
-  vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
-endif()
+add_library(chutelab_render STATIC ${RENDER_SOURCES})
+target_include_directories(chutelab_render PUBLIC render)
+target_link_libraries(chutelab_render PUBLIC chutelab_io ${VTK_LIBRARIES} OpenGL::EGL)
+vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
 
-# The drivers as a library the tests link too, main.cpp on top: the one run (src/run), the studies
-# (src/studies/*), the classroom (demo, live, serve), the bench and the commands (src/cli).
-file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/run/*.cpp src/studies/*/*.cpp src/classroom/*.cpp
-  src/bench/*.cpp src/cli/*.cpp)
-list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+# The one Run; the studies (sweep, tradeoff), the classroom (demo, live, serve) and the bench on
+# it; the commands on top, main.cpp alone in the executable.
+chutelab_layer(run run chutelab_chute chutelab_io chutelab_render)
+chutelab_layer(studies studies chutelab_run)
+if(MPI_C_FOUND)
+  target_link_libraries(chutelab_studies PUBLIC MPI::MPI_C)
+  target_compile_definitions(chutelab_studies PUBLIC CHUTELAB_HAVE_MPI=1)
+endif()
 # The classroom page (src/classroom/page/) compiled into the binary: `serve` works offline and
 # never opens a file for a request.
 file(GLOB PAGE_ASSETS CONFIGURE_DEPENDS src/classroom/page/*)
@@ -101,17 +127,12 @@ add_custom_command(OUTPUT ${PAGE_ASSETS_CPP}
 # features it was built with, which change its classes' layout).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_library(chutelab_app STATIC ${APP_SOURCES} ${PAGE_ASSETS_CPP})
-target_link_libraries(chutelab_app PUBLIC chutelab_core CLI11::CLI11 PkgConfig::HTTPLIB)
-if(TARGET chutelab_render)
-  target_link_libraries(chutelab_app PUBLIC chutelab_render)
-endif()
-if(MPI_C_FOUND)
-  target_link_libraries(chutelab_app PUBLIC MPI::MPI_C)
-  target_compile_definitions(chutelab_app PUBLIC CHUTELAB_HAVE_MPI=1)
-endif()
+chutelab_layer(classroom classroom chutelab_run PkgConfig::HTTPLIB)
+target_sources(chutelab_classroom PRIVATE ${PAGE_ASSETS_CPP})
+chutelab_layer(bench bench chutelab_run)
+chutelab_layer(cli cli chutelab_studies chutelab_classroom chutelab_bench CLI11::CLI11)
 add_executable(chutelab src/cli/main.cpp)
-target_link_libraries(chutelab PRIVATE chutelab_app)
+target_link_libraries(chutelab PRIVATE chutelab_cli)
 # The off-screen GL shim resolves GLX entry points from the executable itself.
 set_target_properties(chutelab PROPERTIES ENABLE_EXPORTS ON)
 
@@ -119,9 +140,11 @@ if(CHUTELAB_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  # tests/<layer>/test_<unit>.cpp, mirroring src/; the fixtures they share are in tests/.
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*/test_*.cpp)
   add_executable(chutelab_tests ${TEST_SOURCES})
-  target_link_libraries(chutelab_tests PRIVATE chutelab_app GTest::gtest GTest::gtest_main)
+  target_include_directories(chutelab_tests PRIVATE tests)
+  target_link_libraries(chutelab_tests PRIVATE chutelab_cli GTest::gtest GTest::gtest_main)
   set_target_properties(chutelab_tests PROPERTIES ENABLE_EXPORTS ON)
   target_compile_definitions(chutelab_tests PRIVATE
     CHUTELAB_BINARY="$<TARGET_FILE:chutelab>" CHUTELAB_SCENES="${CMAKE_SOURCE_DIR}/scenes")

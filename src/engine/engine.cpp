@@ -4,9 +4,29 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/force_kernel.hpp"
+#include "engine/thread_sync.hpp"
 #include "model/law.hpp"
 
 namespace chute {
+
+struct alignas(64) StepSlot {  // one thread's results of a step
+  double gw = 0, vmax2 = 0;
+  int moved = 0;
+  KernelTally tally;
+};
+
+struct Engine::Workspace {
+  ForceBuffers buf;
+  std::vector<StepSlot> slots;
+  std::unique_ptr<StepFlag[]> halo_flags;  // per thread: the last step whose halo is written
+  int n_flags = 0;
+  std::unique_ptr<StepBarrier> step_barrier = std::make_unique<StepBarrier>();
+};
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const char* to_string(DampingKind k) {
   switch (k) {
@@ -32,7 +52,7 @@ double rotational_energy(const Grains& g) {
 }
 
 Engine::Engine(Grains grains, Box box, ModelParams model, EngineOptions opt)
-    : g_(std::move(grains)), box_(box), p_(model), opt_(opt), nb_(opt.neighbor) {
+    : g_(std::move(grains)), box_(box), p_(model), opt_(opt), nb_(opt.neighbor), ws_(std::make_unique<Workspace>()) {
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   list_.history_size = p_.history_size();
@@ -44,7 +64,7 @@ Engine::Engine(Grains grains, Box box, ModelParams model, EngineOptions opt)
 
 Engine::Engine(EngineState s, Box box, ModelParams model, EngineOptions opt)
     : g_(std::move(s.grains)), box_(box), p_(model), opt_(opt), list_(std::move(s.list)),
-      nb_(opt.neighbor), tally_(s.energy), time_(s.time), step_(s.step) {
+      nb_(opt.neighbor), ws_(std::make_unique<Workspace>()), tally_(s.energy), time_(s.time), step_(s.step) {
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   nb_.restore(std::move(s.x_at_build), s.builds);
@@ -100,7 +120,7 @@ void Engine::with_law(F&& f) const {
 void Engine::evaluate_setup() {
   with_law([&](const auto& law) {
     compute_forces<std::decay_t<decltype(law)>, false>(g_, box_, list_, law, grav_, p_.dt,
-                                                         opt_.threads, false, buf_, tally_,
+                                                         opt_.threads, false, ws_->buf, tally_,
                                                          nullptr, nullptr);
   });
 }
@@ -124,6 +144,8 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
   const int T = opt_.threads;
+  ForceBuffers& buf = ws_->buf;
+  std::vector<StepSlot>& slots = ws_->slots;
   // The step loop's threads wait for one another by hand: a team smaller than asked for (inside
   // another parallel region, or under OMP_THREAD_LIMIT) would wait for ever.
   const bool nested = omp_get_active_level() >= omp_get_max_active_levels();
@@ -134,8 +156,8 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const double half_skin = 0.5 * nb_.options().skin;
   // Two slots per thread, by step parity: a thread may write the next step's results while
   // another still reads this step's.
-  if (static_cast<int>(slots_.size()) < 2 * T) slots_.resize(2 * T);
-  auto slot = [&](int t, std::int64_t step) -> StepSlot& { return slots_[2 * t + (step & 1)]; };
+  if (static_cast<int>(slots.size()) < 2 * T) slots.resize(2 * T);
+  auto slot = [&](int t, std::int64_t step) -> StepSlot& { return slots[2 * t + (step & 1)]; };
 
   // Grains [b, e): 0 = first half kick + drift, 1 = second + first half kick + drift,
   // 2 = second half kick only; `halo`: first add the threads' halo forces (several threads);
@@ -156,7 +178,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     // second half kick (mode 2) they stay: a call ends there, and set_gravity, snapshots and
     // checkpoints read them.
     const bool reset = mode != 2;
-    if (halo) force_halo_add(g_, T, buf_, b, e);
+    if (halo) force_halo_add(g_, T, buf, b, e);
     const Vec3 g = grav_;
     for (std::size_t i = b; i < e; ++i) {
       if (FIX[i]) {
@@ -188,7 +210,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   // in a lower thread's halo. The same order everywhere keeps the sums independent of where a
   // call begins or ends.
   auto update_own = [&](int t, int mode, StepSlot& sl, bool halo, int part) {
-    const ThreadScratch& S = buf_.th[t];
+    const ThreadScratch& S = buf.th[t];
     if (part != 1) update(S.shared, S.end, mode, false, sl, true);
     if (part != 0) update(S.begin, S.shared, mode, halo, sl, false);
   };
@@ -210,14 +232,14 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     for (int t = 0; t < T; ++t) tally_.gravity_work += slot(t, step).gw;
   };
   // The split among threads, from the list and the positions it was built at.
-  auto prepare = [&] { force_prepare(g_, list_, box_, T, buf_, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
+  auto prepare = [&] { force_prepare(g_, list_, box_, T, buf, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
   auto whole = [&](int mode) {  // one update of every grain, with the rebuild decision
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
       StepSlot& sl = slot(t, 0);
       update_own(t, mode, sl, false, 2);
-      sl.moved = mode != 2 && moved(buf_.th[t].begin, buf_.th[t].end);
+      sl.moved = mode != 2 && moved(buf.th[t].begin, buf.th[t].end);
     }
     if (mode == 2) return false;
     add_gravity_work(0);
@@ -236,7 +258,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       prepare();
     }
     if (record_last && s == nsteps - 1) {  // a record step: plain evaluation with records
-      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf_, tally_, &elastic_, &records_,
+      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf, tally_, &elastic_, &records_,
                               /*prepare=*/false);
       ++step_;
       time_ += dt;
@@ -248,12 +270,13 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     std::int64_t s_end = s;
     bool rebuild_end = false;
     double bound_end = drift_bound_;
-    if (n_flags_ < T) {
-      halo_flags_ = std::make_unique<StepFlag[]>(T);
-      n_flags_ = T;
+    if (ws_->n_flags < T) {
+      ws_->halo_flags = std::make_unique<StepFlag[]>(T);
+      ws_->n_flags = T;
     }
-    for (int t = 0; t < T; ++t) halo_flags_[t].step.store(s, std::memory_order_relaxed);
-    StepBarrier& barrier = *step_barrier_;
+    StepFlag* halo_flags = ws_->halo_flags.get();
+    for (int t = 0; t < T; ++t) halo_flags[t].step.store(s, std::memory_order_relaxed);
+    StepBarrier& barrier = *ws_->step_barrier;
     barrier.reset(T);
 #pragma omp parallel num_threads(T)
     {
@@ -261,17 +284,17 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       std::int64_t sl = s;
       double bound = drift_bound_;
       for (;;) {
-        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, buf_, t, /*preset=*/true,
-                                     [&] { halo_flags_[t].publish(sl + 1); });
+        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, buf, t, /*preset=*/true,
+                                     [&] { halo_flags[t].publish(sl + 1); });
         ++sl;
         const int mode = sl < nsteps ? 1 : 2;
         StepSlot& mine = slot(t, sl);
-        mine.tally = buf_.th[t].tally;
+        mine.tally = buf.th[t].tally;
         update_own(t, mode, mine, false, 0);  // the grains only this thread's pairs reach
         // The grains in a lower thread's halo, once that thread has written it (and reads
         // them no more this step).
         for (int u = 0; u < t; ++u)
-          if (buf_.th[u].hi > buf_.th[t].begin) halo_flags_[u].wait_for(sl);
+          if (buf.th[u].hi > buf.th[t].begin) halo_flags[u].wait_for(sl);
         update_own(t, mode, mine, T > 1, 1);
         barrier.wait();
         if (t == 0) {
@@ -283,7 +306,7 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
         if (mode == 1) {
           if (t == 0) add_gravity_work(sl);
           if (after_drift(bound, sl)) {
-            mine.moved = moved(buf_.th[t].begin, buf_.th[t].end);
+            mine.moved = moved(buf.th[t].begin, buf.th[t].end);
             barrier.wait();
             for (int k = 0; k < T; ++k) again |= slot(k, sl).moved != 0;
           }
@@ -339,7 +362,7 @@ std::size_t Engine::memory_bytes() const {
                   g.fixed.capacity() + (g.id.capacity() + g.image_x.capacity() + g.image_y.capacity()) * 4;
   b += (list_.start.capacity() + list_.j.capacity()) * 4 + list_.sx.capacity() + list_.sy.capacity() +
        list_.touching.capacity() + list_.sliding.capacity() + list_.history.capacity() * sizeof(double);
-  b += nb_.memory_bytes() + buf_.bytes() + records_.capacity() * sizeof(ContactRecord);
+  b += nb_.memory_bytes() + ws_->buf.bytes() + records_.capacity() * sizeof(ContactRecord);
   return b;
 }
 

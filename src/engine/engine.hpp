@@ -7,12 +7,10 @@
 #include <vector>
 
 #include "engine/box.hpp"
-#include "engine/force_kernel.hpp"
 #include "engine/grains.hpp"
 #include "engine/model_params.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/snapshot.hpp"
-#include "engine/thread_sync.hpp"
 
 namespace chute {
 
@@ -38,6 +36,9 @@ class Engine {
   Engine(Grains grains, Box box, ModelParams model, EngineOptions opt);
   // Continue from a saved state: no re-evaluation, so the trajectory continues exactly.
   Engine(EngineState state, Box box, ModelParams model, EngineOptions opt);
+  ~Engine();
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
 
   // Parameter changes take effect at the next step; contact history is kept.
   void set_model(const ModelParams& p);
@@ -80,7 +81,11 @@ class Engine {
   EngineOptions opt_;
   PairList list_;
   NeighborBuilder nb_;
-  ForceBuffers buf_;
+  // The step loop's working memory (the kernel's buffers, the threads' result slots, halo
+  // flags and barrier), defined with the kernel in engine.cpp: includers of this header do
+  // not compile the SIMD kernel.
+  struct Workspace;
+  std::unique_ptr<Workspace> ws_;
   std::vector<ContactRecord> records_;  // touching contacts of the last record step
   EnergyTally tally_;
   double elastic_ = 0.0;
@@ -88,15 +93,6 @@ class Engine {
   double theta_ = 0.0;
   double z_base_ = 0.0;
   double drift_bound_ = 0.0;  // bound on any grain's displacement since the last build
-  struct alignas(64) StepSlot {  // one thread's results of a step
-    double gw = 0, vmax2 = 0;
-    int moved = 0;
-    KernelTally tally;
-  };
-  std::vector<StepSlot> slots_;
-  std::unique_ptr<StepFlag[]> halo_flags_;  // per thread: the last step whose halo is written
-  int n_flags_ = 0;
-  std::unique_ptr<StepBarrier> step_barrier_ = std::make_unique<StepBarrier>();
   double time_ = 0.0;
   std::int64_t step_ = 0;
 };

@@ -1,10 +1,10 @@
 #pragma once
-// The observers' checkpoint Archive (measure/observer.hpp) over an HDF5 group: each named
+// The checkpoint Archive (engine/checkpointable.hpp) over an HDF5 group: each named
 // array is a dataset <group>/<name>. Names may contain '/' (sub-groups).
 #include <string>
 
 #include "io/h5file.hpp"
-#include "measure/observer.hpp"
+#include "engine/checkpointable.hpp"
 
 namespace chute {
 

@@ -65,7 +65,7 @@ std::string checkpoint_file_name(std::int64_t step) {
 }
 
 void write_checkpoint(const std::string& path, const EngineState& s, const RunRecord& run,
-                      const std::vector<const Observer*>& observers) {
+                      const std::vector<const Checkpointable*>& observers) {
   const std::string tmp = path + ".tmp";
   try {
     {
@@ -85,7 +85,7 @@ void write_checkpoint(const std::string& path, const EngineState& s, const RunRe
       f.attr("/checkpoint", "resumes", run.resumes);
       std::vector<std::string> names;
       f.group("/observers");
-      for (const Observer* o : observers) {
+      for (const Checkpointable* o : observers) {
         const std::string n = o->name();
         check_observer_name(n);
         if (std::find(names.begin(), names.end(), n) != names.end())
@@ -149,7 +149,7 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path), f_(op
   }
 }
 
-void CheckpointReader::load(Observer& o) {
+void CheckpointReader::load(Checkpointable& o) {
   const std::string n = o.name();
   if (std::find(observers_.begin(), observers_.end(), n) == observers_.end())
     throw CheckpointError("checkpoint '" + path_ + "' refused: it holds no data for observer '" + n + "'");
@@ -161,7 +161,7 @@ void CheckpointReader::load(Observer& o) {
   }
 }
 
-void CheckpointReader::load_all(const std::vector<Observer*>& obs) {
+void CheckpointReader::load_all(const std::vector<Checkpointable*>& obs) {
   std::set<std::string> want, have(observers_.begin(), observers_.end());
   for (auto* o : obs) want.insert(o->name());
   if (want != have || have.size() != observers_.size()) {

@@ -12,7 +12,7 @@
 
 #include "engine/engine.hpp"
 #include "io/h5file.hpp"
-#include "measure/observer.hpp"
+#include "engine/checkpointable.hpp"
 
 namespace chute {
 
@@ -39,9 +39,9 @@ struct RunRecord {
 };
 
 // Writes the checkpoint at path atomically (path + ".tmp" first; removed on failure).
-// Observers are saved under /observers/<name>/; two observers may not share a name.
+// What accumulates (the observers) is saved under /observers/<name>/; two may not share a name.
 void write_checkpoint(const std::string& path, const EngineState& s, const RunRecord& run,
-                      const std::vector<const Observer*>& observers);
+                      const std::vector<const Checkpointable*>& observers);
 
 // Verifies the seal, the format and its version, then reads. Every failure is a
 // CheckpointError that names the file and says what is wrong.
@@ -52,9 +52,9 @@ class CheckpointReader {
   EngineState& state() { return state_; }
   std::vector<std::string> observer_names() const { return observers_; }
   // Restores o from its saved accumulators; throws if the checkpoint has none for it.
-  void load(Observer& o);
+  void load(Checkpointable& o);
   // The observers must be exactly those saved (same names, any order).
-  void load_all(const std::vector<Observer*>& obs);
+  void load_all(const std::vector<Checkpointable*>& obs);
   const std::string& path() const { return path_; }
 
  private:

@@ -1,9 +1,7 @@
 #include "measure/deviation.hpp"
 
 #include <cmath>
-#include <filesystem>
 
-#include "io/h5file.hpp"
 #include "measure/profile_estimators.hpp"
 
 namespace chute {
@@ -44,32 +42,6 @@ std::vector<std::string> profile_deviation_names() {
     n.push_back(s);
   }
   return n;
-}
-
-RunProfiles read_run_profiles(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw RunTableError("no profiles file '" + path + "'");
-  RunProfiles r;
-  try {
-    const H5File f = H5File::open_read(path);
-    if (!f.exists("/profiles/z")) throw RunTableError("'" + path + "' holds no profiles (nothing was measured)");
-    r.z = f.read_f64("/profiles/z");
-    const std::size_t n = r.z.size();
-    for (const auto& fl : profile_fields()) {
-      const std::string name = fl.name;
-      if (name == "z" || !f.exists("/profiles/" + name)) continue;
-      r.value[name] = f.read_f64("/profiles/" + name, n);
-      r.error[name] = f.exists("/profiles/" + name + "_err") ? f.read_f64("/profiles/" + name + "_err", n)
-                                                            : std::vector<double>(n, NAN);
-    }
-    auto derived = [&](const char* k) { return f.exists(std::string("/derived/") + k) ? f.read_f64(std::string("/derived/") + k, 1)[0] : NAN; };
-    r.z_bulk_lo = derived("z_bulk_lo");
-    r.z_bulk_hi = derived("z_bulk_hi");
-  } catch (const RunTableError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw RunTableError("cannot read '" + path + "': " + e.what());
-  }
-  return r;
 }
 
 Deviation profile_deviation(const std::string& name, const RunProfiles& run, const RunProfiles& ref, double z_lo,

@@ -39,9 +39,8 @@ struct RunProfiles {
   double z_bulk_lo = 0, z_bulk_hi = 0;  // the run's bulk region (NaN when not measured)
   std::map<std::string, std::vector<double>> value, error;
 };
-// From profiles.h5 (docs/formats-profiles.md). Throws RunTableError naming the file when it is
-// missing or unreadable. Profiles compared by the study: profile_deviation_names().
-RunProfiles read_run_profiles(const std::string& profiles_h5);
+// (read from profiles.h5 by io/profile_files: read_run_profiles). Profiles compared by the
+// study: profile_deviation_names().
 // Every profile of the files except z, the mean-zero velocities vy and vz and the counts that
 // scale with the box area (n_grains, n_contacts); in file order.
 std::vector<std::string> profile_deviation_names();

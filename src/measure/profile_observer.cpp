@@ -3,8 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/run_folder.hpp"
-#include "measure/profile_files.hpp"
 
 namespace chute {
 
@@ -88,11 +86,7 @@ bool ProfileObserver::converged() const {
 }
 
 void ProfileObserver::finish(const Snapshot& s, nlohmann::json& summary) {
-  const ProfileReport r = report();
-  add_profile_summary(r, opt_, summary);
-  if (opt_.run_dir.empty()) return;
-  write_text_atomic(opt_.run_dir + "/profiles.csv", profiles_csv(r, opt_.sampler.bins));
-  write_profiles_h5(opt_.run_dir + "/profiles.h5", r, opt_, series_ ? &series_->series() : nullptr, s.z_base);
+  add_profile_summary(report(), opt_, summary);
 }
 
 void ProfileObserver::save(Archive& a) const {

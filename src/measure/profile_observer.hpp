@@ -22,7 +22,6 @@ struct ProfileOptions {
   std::int64_t block_samples = 1;  // samples per block at least (a minimum block duration)
   bool wait_steady = true;    // steady runs: average only from the steady onset
   double converge_tol = 0.0;  // relative error of the depth averages that ends a stage early
-  std::string run_dir;        // "" = write no files
 };
 
 struct ProfileReport {
@@ -57,6 +56,7 @@ class ProfileObserver : public Observer {
   bool converged() const;
   const BlockAccumulator& accumulator() const { return acc_; }
   const ProfileOptions& options() const { return opt_; }
+  const TimeSeriesObserver* series() const { return series_; }
 
  private:
   ProfileReport report_from(std::size_t from_chunk, const RegimeVerdict& v, bool steady) const;

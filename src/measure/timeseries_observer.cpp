@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/run_folder.hpp"
 
 namespace chute {
 
@@ -108,7 +107,6 @@ void TimeSeriesObserver::finish(const Snapshot& snap, nlohmann::json& summary) {
     summary["trend_vx"] = {{"trend", to_string(tv.trend)}, {"drift", tv.drift}, {"drift_bound", tv.drift_bound},
                            {"blocks", tv.blocks}, {"reason", tv.reason}};
   }
-  if (!opt_.run_dir.empty()) write_text_atomic(opt_.run_dir + "/timeseries.csv", series_.csv());
 }
 
 std::vector<double> encode_strings(const std::vector<std::string>& s) {

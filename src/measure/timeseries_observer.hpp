@@ -1,6 +1,6 @@
 #pragma once
 // Records the time series over the whole run (every stage), judges the flow regime from it
-// (for stage end conditions and for the run's summary) and writes timeseries.csv.
+// (for stage end conditions and for the run's summary); io/observer_files writes it.
 #include <string>
 
 #include "measure/observer.hpp"
@@ -16,7 +16,6 @@ struct TimeSeriesOptions {
   TrendParams trend;          // the relaxation test of until = "relaxed" (steady_trend.hpp)
   double arrest_decay_window = 20.0;  // arrest for good: KE not rising over this (sqrt(d/g))
   FlowParams flow;            // a sustained flow, for until = "decided"
-  std::string run_dir;        // "" = write no files
 };
 
 class TimeSeriesObserver : public Observer {

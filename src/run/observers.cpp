@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/observer_files.hpp"
 #include "measure/health.hpp"
-#include "measure/profile_observer.hpp"
-#include "measure/timeseries_observer.hpp"
 #include "output_observers.hpp"
 
 namespace chute {
@@ -83,14 +82,12 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
   to.flow.trend = to.trend;
   to.flow.trend.window = scene.num("regime.flow_window");
   to.flow.trend.tol = scene.num("regime.flow_tol");
-  to.run_dir = run_dir;
-  auto series = std::make_unique<TimeSeriesObserver>(to);
+  auto series = std::make_unique<TimeSeriesFileObserver>(to, run_dir);
   const TimeSeriesObserver* series_ptr = series.get();
   obs.push_back(std::move(series));
   if (scene.boolean("profiles.enabled")) {
     ProfileOptions po = profile_options(scene, cfg, steps(scene.num("profiles.interval")));
-    po.run_dir = run_dir;
-    obs.push_back(std::make_unique<ProfileObserver>(po, series_ptr));
+    obs.push_back(std::make_unique<ProfileFilesObserver>(po, series_ptr, run_dir));
   }
 
   // Health checks and the energy balance: always on (a record step every interval).

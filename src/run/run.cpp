@@ -144,7 +144,7 @@ Run::Run(const RunArgs& a, RunOptions o) : opt_(std::move(o)), quiet_(a.quiet) {
   }
   if (opt_.scene_observers) observers_ = make_observers(scene_, cfg_, dir_);
   if (checkpoint_) {
-    std::vector<Observer*> obs;
+    std::vector<Checkpointable*> obs;
     for (auto& ob : observers_) obs.push_back(ob.get());
     checkpoint_->load_all(obs);  // CheckpointError: bad input, nothing written yet
     log("resuming " + dir_ + " from " + checkpoint_->path() + " (t = " + std::to_string(engine_->time()) +
@@ -260,7 +260,7 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   std::unique_ptr<Progress> progress;
   if (opt_.progress) progress = std::make_unique<Progress>(scene_.num("output.progress_interval"), quiet_);
   Runner runner(e, cfg_.stages, progress.get());
-  std::vector<const Observer*> all;
+  std::vector<const Checkpointable*> all;
   for (auto& o : observers_) {
     runner.add(o.get());
     all.push_back(o.get());

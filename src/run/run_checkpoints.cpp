@@ -14,7 +14,7 @@ namespace chute {
 namespace fs = std::filesystem;
 
 RunCheckpoints::RunCheckpoints(const std::string& run_dir, std::size_t keep, RunRecord record,
-                               const Engine& e, std::vector<const Observer*> observers)
+                               const Engine& e, std::vector<const Checkpointable*> observers)
     : dir_(folder(run_dir)), keep_(keep), record_(std::move(record)), e_(e), observers_(std::move(observers)) {}
 
 void RunCheckpoints::write(const RunnerPosition& p) {

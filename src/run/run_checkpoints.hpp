@@ -21,7 +21,7 @@ class RunCheckpoints {
  public:
   // record: everything but the protocol position, which each write takes from the runner.
   RunCheckpoints(const std::string& run_dir, std::size_t keep, RunRecord record, const Engine& e,
-                 std::vector<const Observer*> observers);
+                 std::vector<const Checkpointable*> observers);
   // The Runner's hook: writes <run>/checkpoints/ckpt-<step>.h5, then keeps the newest `keep`.
   // A failed write is reported on stderr and the run goes on (older checkpoints stay).
   void write(const RunnerPosition& p);
@@ -34,7 +34,7 @@ class RunCheckpoints {
   std::size_t keep_;
   RunRecord record_;
   const Engine& e_;
-  std::vector<const Observer*> observers_;
+  std::vector<const Checkpointable*> observers_;
   std::string last_;
   std::int64_t last_step_ = -1;
 };

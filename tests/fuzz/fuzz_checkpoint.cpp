@@ -52,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     chute::CheckpointReader r(path);
     std::vector<AnyObserver> obs;
     for (const auto& n : r.observer_names()) obs.emplace_back(n);
-    std::vector<chute::Observer*> ptrs;
+    std::vector<chute::Checkpointable*> ptrs;
     for (auto& o : obs) ptrs.push_back(&o);
     r.load_all(ptrs);
   } catch (const chute::CheckpointError&) {

@@ -1,4 +1,5 @@
 #include "studies/tradeoff/tradeoff_table.hpp"
+#include "io/profile_files.hpp"
 
 #include <cmath>
 #include <cstdio>

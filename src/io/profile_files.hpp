@@ -1,7 +1,9 @@
 #pragma once
-// profiles.csv and profiles.h5 (layout: docs/formats-profiles.md).
+// profiles.csv and profiles.h5 (layout: docs/formats-profiles.md): the profile module's report
+// written, and a run's profiles read back for comparisons.
 #include <string>
 
+#include "measure/deviation.hpp"
 #include "measure/profile_observer.hpp"
 #include "measure/timeseries.hpp"
 
@@ -18,5 +20,9 @@ std::string profiles_csv(const ProfileReport& r, const DepthBins& bins);
 // the derived numbers, and the time series. Written atomically.
 void write_profiles_h5(const std::string& path, const ProfileReport& r, const ProfileOptions& o,
                        const TimeSeries* series, double z_base);
+
+// The depth profiles of profiles.h5. Throws RunTableError naming the file when it is missing
+// or unreadable.
+RunProfiles read_run_profiles(const std::string& profiles_h5);
 
 }  // namespace chute

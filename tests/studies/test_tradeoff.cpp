@@ -12,6 +12,7 @@
 #include "studies/tradeoff/tradeoff_plan.hpp"
 #include "studies/tradeoff/tradeoff_table.hpp"
 #include "io/h5file.hpp"
+#include "io/profile_files.hpp"
 #include "measure/deviation.hpp"
 #include "measure_fixtures.hpp"
 

@@ -83,13 +83,17 @@ class FrictionRange : public ::testing::Test {
         EXPECT_TRUE(std::isfinite(c.fn) && std::isfinite(c.ft.norm()));
         const double limit = mu * std::fabs(c.fn);
         EXPECT_LE(c.ft.norm(), limit * (1 + 1e-12) + 1e-300) << "Coulomb violated at mu = " << mu;
-        if (c.sliding) EXPECT_NEAR(c.ft.norm(), limit, 1e-12 * limit);
+        if (c.sliding) {
+          EXPECT_NEAR(c.ft.norm(), limit, 1e-12 * limit);
+        }
         sliding += c.sliding;
         n += 1;
       }
     }
     EXPECT_GT(n, 400);
-    if (mu == 0.0) EXPECT_EQ(e->pairs().history_size, 0);  // no tangential history at all
+    if (mu == 0.0) {
+      EXPECT_EQ(e->pairs().history_size, 0);  // no tangential history at all
+    }
     return sliding / n;
   }
 };
@@ -184,8 +188,23 @@ TEST(Extremes, ThinAndThickFlows) {
                                                         "protocol.relax_duration=0.5", "protocol.measure_duration=0"},
                         &s),
               0);
-    EXPECT_EQ(s["N_flowing"].get<int>(), static_cast<int>(h * 36));
+    SCOPED_TRACE("h = " + std::to_string(h));
+    EXPECT_EQ(s["N_flowing"].get<int>(), static_cast<int>(h * 36));  // no grain lost or made
+    // One time unit after the lattice was let go at the erase angle: the grains have fallen
+    // onto the base and onto one another, so gravity has done work, collisions have taken
+    // some of it, and what is left as motion is less than gravity gave.
+    const auto& en = s["health"]["energy"];
+    const double work = en["gravity_work"].get<double>();
+    const double lost = en["diss_normal"].get<double>() + en["diss_tangential"].get<double>() +
+                        en["diss_sliding"].get<double>();
+    EXPECT_GT(work, 0.0);
+    EXPECT_GT(lost, 0.0);
     EXPECT_GT(s["final_kinetic_energy"].get<double>(), 0.0);
+    EXPECT_LT(en["d_kinetic"].get<double>(), work);
+    // The energy balance closes to the tolerance of the other runs here, and the mean overlap
+    // keeps to the stiffness rule of thumb for both the thinnest and the thickest layer.
+    EXPECT_LT(std::fabs(s["health"]["energy_residual"].get<double>()), 0.005);
+    EXPECT_TRUE(s["health"]["overlap_rule_ok"].get<bool>());
   }
 }
 
@@ -237,7 +256,9 @@ TEST(Extremes, GrainFiredIntoThePileDoesNotTunnel) {
     ASSERT_NO_THROW(health.observe(f.snapshot("fire")));
   }
   for (std::size_t i = 0; i < f.grains().size(); ++i)
-    if (!f.grains().fixed[i]) EXPECT_GT(f.grains().x[i].z(), z_base - 0.5);
+    if (!f.grains().fixed[i]) {
+      EXPECT_GT(f.grains().x[i].z(), z_base - 0.5);
+    }
   EXPECT_LT(std::fabs(health.balance().relative_residual()), 0.03);
   EXPECT_GT(health.balance().diss_normal + health.balance().diss_sliding, 0.5 * 0.5 * 5000.0 * 0.5);
 }
