@@ -91,30 +91,39 @@ json ke_compare(const TimedRun& a, const TimedRun& ref, std::int64_t up_to) {
 
 using Key = std::tuple<std::string, std::string, int>;  // workload, code, threads
 
-}  // namespace
+// One `chutelab bench`: its settings, the codes found, the workloads' states and the timed runs.
+struct BenchStudy {
+  explicit BenchStudy(const BenchArgs& args) : a(args) {}
+  int run();
+  bool select_codes();       // false: an unknown code
+  bool prepare_workloads();  // false: none selected
+  void time_runs();          // repeat { workload { threads { codes, rotated } } }
+  json workload_results(const BenchWorkload& w);  // and its rows of the table
 
-int run_bench(const BenchArgs& a) {
-  const auto t_start = std::chrono::steady_clock::now();
-  auto log = [](const std::string& m) {
+  static void log(const std::string& m) {
     std::printf("%s\n", m.c_str());
     std::fflush(stdout);
-  };
-  const int repeats = a.repeats > 0 ? a.repeats : (a.quick ? 1 : 3);
-  const std::string cache = a.cache_dir.empty() ? default_cache_dir() + "/bench" : a.cache_dir;
-  const std::string work = a.work_dir.empty() ? (fs::temp_directory_path() / "chutelab-bench").string() : a.work_dir;
-  fs::create_directories(work);
-  const std::string bdir = bench_dir();
-  const Machine mach = machine();
-  const int max_threads = *std::max_element(a.threads.begin(), a.threads.end());
-  log("chutelab bench" + std::string(a.quick ? " --quick" : "") + ": " + mach.cpu + ", " +
-      std::to_string(mach.logical) + " logical / " + std::to_string(mach.physical) + " physical cores; " +
-      std::to_string(repeats) + " repeat(s); load average " + std::to_string(load_average()));
-  const double load_start = load_average();
+  }
 
-  // ---- the codes ----
+  const BenchArgs& a;
+  int repeats = 1, max_threads = 1;
+  std::string cache, work, bdir;
   std::map<std::string, Peer> peers;
   json skipped = json::object();
   std::vector<std::string> codes;
+  std::vector<BenchWorkload> ws;
+  std::map<std::string, std::string> data, scene_file;
+  std::map<std::string, BenchPhysics> phys;
+  std::map<std::string, std::int64_t> steps;
+  std::map<Key, std::vector<TimedRun>> runs;
+  const std::string obs_code = "chutelab+observers";
+  // Output cost, on top of the observers: VTU files and PNG pictures, measured separately.
+  const std::string vtu_code = "chutelab+vtu", png_code = "chutelab+png";
+  int cost_threads = 1;  // the first thread count: one thread, the steadiest timings when cores are shared
+  const std::string obs_workload = "paper_h20_k0_100";
+};
+
+bool BenchStudy::select_codes() {
   for (const auto& c : a.codes) {
     if (c == "chutelab") {
       codes.push_back(c);
@@ -122,7 +131,7 @@ int run_bench(const BenchArgs& a) {
     }
     if (c != "lammps" && c != "liggghts") {
       std::fprintf(stderr, "error: unknown code '%s' (allowed: chutelab, lammps, liggghts)\n", c.c_str());
-      return 2;
+      return false;
     }
     Peer p = find_peer(c, !a.no_install, log);
     if (!p.available()) {
@@ -135,18 +144,17 @@ int run_bench(const BenchArgs& a) {
     codes.push_back(c);
   }
 
-  // ---- the workloads and their states ----
+  return true;
+}
+
+bool BenchStudy::prepare_workloads() {
   const auto all = bench_workloads();
-  std::vector<BenchWorkload> ws;
   for (const auto& w : all)
     if (a.workloads.empty() || std::count(a.workloads.begin(), a.workloads.end(), w.name)) ws.push_back(w);
   if (ws.empty()) {
     std::fprintf(stderr, "error: no workload selected (known: lammps_chute, paper_h20_k0_100, paper_h20_k0)\n");
-    return 2;
+    return false;
   }
-  std::map<std::string, std::string> data, scene_file;
-  std::map<std::string, BenchPhysics> phys;
-  std::map<std::string, std::int64_t> steps;
   for (const auto& w : ws) {
     data[w.name] = prepare_workload_state(w, all, cache, 1, log);  // 1 thread: robust on a busy machine
     phys[w.name] = bench_physics(w, data[w.name]);
@@ -158,13 +166,10 @@ int run_bench(const BenchArgs& a) {
     std::ofstream(scene_file[w.name]) << "initial_state = \"" << data[w.name] << "\"\n" << w.scene;
   }
 
-  // ---- the runs: repeat { workload { threads { codes, rotated } } } ----
-  std::map<Key, std::vector<TimedRun>> runs;
-  const std::string obs_code = "chutelab+observers";
-  // Output cost, on top of the observers: VTU files and PNG pictures, measured separately.
-  const std::string vtu_code = "chutelab+vtu", png_code = "chutelab+png";
-  const int cost_threads = a.threads.front();  // one thread: the steadiest timings when cores are shared
-  const std::string obs_workload = "paper_h20_k0_100";
+  return true;
+}
+
+void BenchStudy::time_runs() {
   for (int rep = 0; rep < repeats; ++rep)
     for (const auto& w : ws)
       for (int t : a.threads) {
@@ -199,7 +204,153 @@ int run_bench(const BenchArgs& a) {
         }
       }
 
-  // ---- summary ----
+}
+
+json BenchStudy::workload_results(const BenchWorkload& w) {
+  json jw;
+  jw["title"] = w.title;
+  jw["data_file"] = data[w.name];
+  jw["grains"] = phys[w.name].grains;
+  jw["frozen"] = phys[w.name].frozen;
+  jw["steps_per_run"] = steps[w.name];
+  const BenchPhysics& ph = phys[w.name];
+  jw["physics"] = {{"k_n", ph.k_n}, {"k_t", ph.k_t}, {"gamma_n_per_mass", ph.gamma_n}, {"gamma_t", ph.gamma_t},
+                   {"mu", ph.mu}, {"dt", ph.dt}, {"theta_deg", ph.theta_deg}, {"peer_skin", ph.skin}};
+  std::map<std::pair<std::string, int>, double> pss, cps;  // per wall second, per CPU second
+  std::vector<std::string> shown = codes;
+  for (const auto& c : {obs_code, vtu_code, png_code})
+    if (runs.count({w.name, c, cost_threads})) shown.push_back(c);
+  for (const auto& c : shown)
+    for (int t : a.threads) {
+      const auto it = runs.find({w.name, c, t});
+      if (it == runs.end()) continue;
+      std::vector<double> walls, cpus, rss, growth, ebytes;
+      std::int64_t grains = 0, nsteps = 0, frames = 0;
+      for (const auto& r : it->second)
+        if (r.ok) {
+          walls.push_back(r.wall_s);
+          if (r.cpu_s > 0) cpus.push_back(r.cpu_s);
+          rss.push_back(double(r.peak_rss_kb));
+          growth.push_back(r.rss_growth_kb);
+          ebytes.push_back(r.engine_bytes);
+          grains = r.grains;
+          nsteps = r.steps;
+          frames = r.frames;
+        }
+      if (walls.empty()) continue;
+      const double wm = median(walls);
+      const double p = double(grains) * double(nsteps) / wm;
+      pss[{c, t}] = p;
+      const double spread = (*std::max_element(walls.begin(), walls.end()) -
+                             *std::min_element(walls.begin(), walls.end())) / wm;
+      json jr = {{"particle_steps_per_s", p}, {"tau_per_s", double(nsteps) * ph.dt / wm}, {"wall_s", walls},
+                 {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)}, {"grains", grains},
+                 {"steps", nsteps}};
+      if (frames > 0) jr["frames"] = frames;
+      if (!cpus.empty()) {
+        jr["cpu_s"] = cpus;
+        jr["particle_steps_per_cpu_s"] = double(grains) * double(nsteps) / median(cpus);
+        cps[{c, t}] = jr["particle_steps_per_cpu_s"].get<double>();
+      }
+      if (c.rfind("chutelab", 0) == 0) {
+        jr["engine_bytes_per_grain"] = median(ebytes) / double(grains);
+        jr["rss_growth_bytes_per_grain"] = median(growth) * 1024.0 / double(grains);
+      }
+      jw["results"][c][std::to_string(t)] = jr;
+    }
+  for (const auto& c : shown)
+    for (int t : a.threads) {
+      if (!pss.count({c, t})) continue;
+      json& jr = jw["results"][c][std::to_string(t)];
+      double ratio = 0;
+      if (pss.count({"lammps", t})) jr["ratio_to_lammps"] = ratio = pss[{c, t}] / pss[{"lammps", t}];
+      double cratio = 0;
+      if (cps.count({c, t}) && cps.count({"lammps", t}))
+        jr["cpu_ratio_to_lammps"] = cratio = cps[{c, t}] / cps[{"lammps", t}];
+      if (t == max_threads && pss.count({c, 1}) && max_threads > 1)
+        jw["results"][c]["speedup_1_to_" + std::to_string(t)] = pss[{c, t}] / pss[{c, 1}];
+      char ratio_s[16] = "-", cpu_s[16] = "-", cratio_s[16] = "-";
+      if (ratio > 0) std::snprintf(ratio_s, sizeof ratio_s, "%.2fx", ratio);
+      if (cps.count({c, t})) std::snprintf(cpu_s, sizeof cpu_s, "%.3f", cps[{c, t}] / 1e6);
+      if (cratio > 0) std::snprintf(cratio_s, sizeof cratio_s, "%.2fx", cratio);
+      std::printf("%-17s %-18s %4d %14.3f %10.4f %8.1f%% %9s %9.1f %12s %9s\n", w.name.c_str(), c.c_str(), t,
+                  pss[{c, t}] / 1e6, jr["tau_per_s"].get<double>(), 100 * jr["spread"].get<double>(), ratio_s,
+                  jr["peak_rss_kb"].get<double>() / 1024.0, cpu_s, cratio_s);
+    }
+  for (const auto& c : codes)
+    if (jw["results"].contains(c) && jw["results"][c].contains("speedup_1_to_" + std::to_string(max_threads)))
+      std::printf("%-17s %-18s speed-up 1 -> %d: %.2fx\n", w.name.c_str(), c.c_str(), max_threads,
+                  jw["results"][c]["speedup_1_to_" + std::to_string(max_threads)].get<double>());
+  if (pss.count({"chutelab", cost_threads}) && pss.count({obs_code, cost_threads})) {
+    // From CPU time where both runs have it (steadier on a shared machine), else wall time.
+    const std::string ts = std::to_string(cost_threads);
+    const bool cpu = cps.count({"chutelab", cost_threads}) && cps.count({obs_code, cost_threads});
+    const char* basis = cpu ? "CPU" : "wall";
+    auto secs = [&](const std::string& c) {
+      const json& jr = jw["results"][c][ts];
+      if (!cpu) return jr["median_wall_s"].get<double>();
+      std::vector<double> v = jr["cpu_s"].get<std::vector<double>>();
+      return median(v);
+    };
+    const double base = secs("chutelab"), with_obs = secs(obs_code);
+    const double cost = with_obs / base - 1.0;
+    jw["observer_cost_fraction"] = cost;
+    jw["output_cost_basis"] = basis;
+    std::printf("%-17s observers of the default scene (profile sampling etc.) cost %.1f%% (%s time, %d thread)\n",
+                w.name.c_str(), 100 * cost, basis, cost_threads);
+    // Per frame: the extra time over the observers-only run, over the frames written.
+    for (const auto& [c, what] : {std::pair{vtu_code, "VTU frame (grains + contacts)"}, std::pair{png_code, "PNG picture"}}) {
+      if (!jw["results"].contains(c) || !jw["results"][c].contains(ts)) continue;
+      const json& jr = jw["results"][c][ts];
+      if (cpu && !jr.contains("cpu_s")) continue;
+      const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, jr.value("frames", std::int64_t(1))));
+      jw[c == vtu_code ? "vtu_s_per_frame" : "png_s_per_frame"] = per;
+      std::printf("%-17s one %s costs %.3f s of %s time (%.0f steps' worth)\n", w.name.c_str(), what, per, basis,
+                  per / base * double(steps[w.name]));
+    }
+  }
+  // Same physics: kinetic energy of the first repeat at 1 thread/process, against LAMMPS.
+  auto first_ok = [&](const std::string& c, int t) -> const TimedRun* {
+    const auto it = runs.find({w.name, c, t});
+    if (it == runs.end()) return nullptr;
+    for (const auto& r : it->second)
+      if (r.ok) return &r;
+    return nullptr;
+  };
+  const int t0 = a.threads.front();
+  if (const TimedRun* ref = first_ok("lammps", t0)) {
+    for (const auto& c : {std::string("chutelab"), std::string("liggghts")})
+      if (const TimedRun* r = first_ok(c, t0)) {
+        const json k = ke_compare(*r, *ref, a.ke_check_steps);
+        jw["ke_check"][c + "_vs_lammps"] = k;
+        std::printf("%-17s KE check %s vs LAMMPS: max relative difference %.3g over %lld steps\n", w.name.c_str(),
+                    c.c_str(), k["max_rel_diff"].get<double>(), static_cast<long long>(k["last_step"].get<std::int64_t>()));
+      }
+  }
+  if (const TimedRun* r1 = first_ok("chutelab", t0))
+    if (const TimedRun* r2 = first_ok("chutelab", max_threads); r2 && max_threads != t0)
+      jw["ke_check"]["chutelab_threads"] = ke_compare(*r2, *r1, a.ke_check_steps);
+  return jw;
+}
+
+int BenchStudy::run() {
+  const auto t_start = std::chrono::steady_clock::now();
+  repeats = a.repeats > 0 ? a.repeats : (a.quick ? 1 : 3);
+  cache = a.cache_dir.empty() ? default_cache_dir() + "/bench" : a.cache_dir;
+  work = a.work_dir.empty() ? (fs::temp_directory_path() / "chutelab-bench").string() : a.work_dir;
+  fs::create_directories(work);
+  bdir = bench_dir();
+  const Machine mach = machine();
+  max_threads = *std::max_element(a.threads.begin(), a.threads.end());
+  log("chutelab bench" + std::string(a.quick ? " --quick" : "") + ": " + mach.cpu + ", " +
+      std::to_string(mach.logical) + " logical / " + std::to_string(mach.physical) + " physical cores; " +
+      std::to_string(repeats) + " repeat(s); load average " + std::to_string(load_average()));
+  const double load_start = load_average();
+
+  cost_threads = a.threads.front();
+  if (!select_codes() || !prepare_workloads()) return 2;
+  time_runs();
+
   json out;
   out["date"] = now_iso();
   out["quick"] = a.quick;
@@ -215,132 +366,7 @@ int run_bench(const BenchArgs& a) {
                      {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale}};
   std::printf("\n%-17s %-18s %4s %14s %10s %9s %9s %9s %12s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
               "spread", "vs LAMMPS", "RSS MB", "M p-st/CPU-s", "(vs LMP)");
-  for (const auto& w : ws) {
-    json jw;
-    jw["title"] = w.title;
-    jw["data_file"] = data[w.name];
-    jw["grains"] = phys[w.name].grains;
-    jw["frozen"] = phys[w.name].frozen;
-    jw["steps_per_run"] = steps[w.name];
-    const BenchPhysics& ph = phys[w.name];
-    jw["physics"] = {{"k_n", ph.k_n}, {"k_t", ph.k_t}, {"gamma_n_per_mass", ph.gamma_n}, {"gamma_t", ph.gamma_t},
-                     {"mu", ph.mu}, {"dt", ph.dt}, {"theta_deg", ph.theta_deg}, {"peer_skin", ph.skin}};
-    std::map<std::pair<std::string, int>, double> pss, cps;  // per wall second, per CPU second
-    std::vector<std::string> shown = codes;
-    for (const auto& c : {obs_code, vtu_code, png_code})
-      if (runs.count({w.name, c, cost_threads})) shown.push_back(c);
-    for (const auto& c : shown)
-      for (int t : a.threads) {
-        const auto it = runs.find({w.name, c, t});
-        if (it == runs.end()) continue;
-        std::vector<double> walls, cpus, rss, growth, ebytes;
-        std::int64_t grains = 0, nsteps = 0, frames = 0;
-        for (const auto& r : it->second)
-          if (r.ok) {
-            walls.push_back(r.wall_s);
-            if (r.cpu_s > 0) cpus.push_back(r.cpu_s);
-            rss.push_back(double(r.peak_rss_kb));
-            growth.push_back(r.rss_growth_kb);
-            ebytes.push_back(r.engine_bytes);
-            grains = r.grains;
-            nsteps = r.steps;
-            frames = r.frames;
-          }
-        if (walls.empty()) continue;
-        const double wm = median(walls);
-        const double p = double(grains) * double(nsteps) / wm;
-        pss[{c, t}] = p;
-        const double spread = (*std::max_element(walls.begin(), walls.end()) -
-                               *std::min_element(walls.begin(), walls.end())) / wm;
-        json jr = {{"particle_steps_per_s", p}, {"tau_per_s", double(nsteps) * ph.dt / wm}, {"wall_s", walls},
-                   {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)}, {"grains", grains},
-                   {"steps", nsteps}};
-        if (frames > 0) jr["frames"] = frames;
-        if (!cpus.empty()) {
-          jr["cpu_s"] = cpus;
-          jr["particle_steps_per_cpu_s"] = double(grains) * double(nsteps) / median(cpus);
-          cps[{c, t}] = jr["particle_steps_per_cpu_s"].get<double>();
-        }
-        if (c.rfind("chutelab", 0) == 0) {
-          jr["engine_bytes_per_grain"] = median(ebytes) / double(grains);
-          jr["rss_growth_bytes_per_grain"] = median(growth) * 1024.0 / double(grains);
-        }
-        jw["results"][c][std::to_string(t)] = jr;
-      }
-    for (const auto& c : shown)
-      for (int t : a.threads) {
-        if (!pss.count({c, t})) continue;
-        json& jr = jw["results"][c][std::to_string(t)];
-        double ratio = 0;
-        if (pss.count({"lammps", t})) jr["ratio_to_lammps"] = ratio = pss[{c, t}] / pss[{"lammps", t}];
-        double cratio = 0;
-        if (cps.count({c, t}) && cps.count({"lammps", t}))
-          jr["cpu_ratio_to_lammps"] = cratio = cps[{c, t}] / cps[{"lammps", t}];
-        if (t == max_threads && pss.count({c, 1}) && max_threads > 1)
-          jw["results"][c]["speedup_1_to_" + std::to_string(t)] = pss[{c, t}] / pss[{c, 1}];
-        char ratio_s[16] = "-", cpu_s[16] = "-", cratio_s[16] = "-";
-        if (ratio > 0) std::snprintf(ratio_s, sizeof ratio_s, "%.2fx", ratio);
-        if (cps.count({c, t})) std::snprintf(cpu_s, sizeof cpu_s, "%.3f", cps[{c, t}] / 1e6);
-        if (cratio > 0) std::snprintf(cratio_s, sizeof cratio_s, "%.2fx", cratio);
-        std::printf("%-17s %-18s %4d %14.3f %10.4f %8.1f%% %9s %9.1f %12s %9s\n", w.name.c_str(), c.c_str(), t,
-                    pss[{c, t}] / 1e6, jr["tau_per_s"].get<double>(), 100 * jr["spread"].get<double>(), ratio_s,
-                    jr["peak_rss_kb"].get<double>() / 1024.0, cpu_s, cratio_s);
-      }
-    for (const auto& c : codes)
-      if (jw["results"].contains(c) && jw["results"][c].contains("speedup_1_to_" + std::to_string(max_threads)))
-        std::printf("%-17s %-18s speed-up 1 -> %d: %.2fx\n", w.name.c_str(), c.c_str(), max_threads,
-                    jw["results"][c]["speedup_1_to_" + std::to_string(max_threads)].get<double>());
-    if (pss.count({"chutelab", cost_threads}) && pss.count({obs_code, cost_threads})) {
-      // From CPU time where both runs have it (steadier on a shared machine), else wall time.
-      const std::string ts = std::to_string(cost_threads);
-      const bool cpu = cps.count({"chutelab", cost_threads}) && cps.count({obs_code, cost_threads});
-      const char* basis = cpu ? "CPU" : "wall";
-      auto secs = [&](const std::string& c) {
-        const json& jr = jw["results"][c][ts];
-        if (!cpu) return jr["median_wall_s"].get<double>();
-        std::vector<double> v = jr["cpu_s"].get<std::vector<double>>();
-        return median(v);
-      };
-      const double base = secs("chutelab"), with_obs = secs(obs_code);
-      const double cost = with_obs / base - 1.0;
-      jw["observer_cost_fraction"] = cost;
-      jw["output_cost_basis"] = basis;
-      std::printf("%-17s observers of the default scene (profile sampling etc.) cost %.1f%% (%s time, %d thread)\n",
-                  w.name.c_str(), 100 * cost, basis, cost_threads);
-      // Per frame: the extra time over the observers-only run, over the frames written.
-      for (const auto& [c, what] : {std::pair{vtu_code, "VTU frame (grains + contacts)"}, std::pair{png_code, "PNG picture"}}) {
-        if (!jw["results"].contains(c) || !jw["results"][c].contains(ts)) continue;
-        const json& jr = jw["results"][c][ts];
-        if (cpu && !jr.contains("cpu_s")) continue;
-        const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, jr.value("frames", std::int64_t(1))));
-        jw[c == vtu_code ? "vtu_s_per_frame" : "png_s_per_frame"] = per;
-        std::printf("%-17s one %s costs %.3f s of %s time (%.0f steps' worth)\n", w.name.c_str(), what, per, basis,
-                    per / base * double(steps[w.name]));
-      }
-    }
-    // Same physics: kinetic energy of the first repeat at 1 thread/process, against LAMMPS.
-    auto first_ok = [&](const std::string& c, int t) -> const TimedRun* {
-      const auto it = runs.find({w.name, c, t});
-      if (it == runs.end()) return nullptr;
-      for (const auto& r : it->second)
-        if (r.ok) return &r;
-      return nullptr;
-    };
-    const int t0 = a.threads.front();
-    if (const TimedRun* ref = first_ok("lammps", t0)) {
-      for (const auto& c : {std::string("chutelab"), std::string("liggghts")})
-        if (const TimedRun* r = first_ok(c, t0)) {
-          const json k = ke_compare(*r, *ref, a.ke_check_steps);
-          jw["ke_check"][c + "_vs_lammps"] = k;
-          std::printf("%-17s KE check %s vs LAMMPS: max relative difference %.3g over %lld steps\n", w.name.c_str(),
-                      c.c_str(), k["max_rel_diff"].get<double>(), static_cast<long long>(k["last_step"].get<std::int64_t>()));
-        }
-    }
-    if (const TimedRun* r1 = first_ok("chutelab", t0))
-      if (const TimedRun* r2 = first_ok("chutelab", max_threads); r2 && max_threads != t0)
-        jw["ke_check"]["chutelab_threads"] = ke_compare(*r2, *r1, a.ke_check_steps);
-    out["workloads"][w.name] = jw;
-  }
+  for (const auto& w : ws) out["workloads"][w.name] = workload_results(w);
   out["total_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   {
     const std::string tmp = a.out + ".tmp";
@@ -357,5 +383,8 @@ int run_bench(const BenchArgs& a) {
   return 0;
 }
 
+}  // namespace
+
+int run_bench(const BenchArgs& a) { return BenchStudy(a).run(); }
 
 }  // namespace chute

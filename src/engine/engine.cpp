@@ -139,30 +139,40 @@ void Engine::evaluate_setup() {
 // test: far above the rounding of either sum (~1e-10 relative over 1e5 steps).
 constexpr double kBoundMargin = 1e-6;
 
+// What one pass of the step loop does to a grain's velocities and position.
+enum class Kick {
+  First,    // a call's first step: first half kick and drift
+  Between,  // between two steps: the last one's second half kick, the next one's first, drift
+  Last,     // a call's end: the last step's second half kick only
+};
+// Which of a thread's grains a pass updates: those only its own pairs reach, those in a lower
+// thread's halo, or all.
+enum class Share { Own, Halo, All };
+
 template <class L>
 void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const std::size_t n = g_.size();
   const double dt = p_.dt, half = 0.5 * dt;
-  const int T = opt_.threads;
+  const int nthreads = opt_.threads;
   ForceBuffers& buf = ws_->buf;
   std::vector<StepSlot>& slots = ws_->slots;
   // The step loop's threads wait for one another by hand: a team smaller than asked for (inside
   // another parallel region, or under OMP_THREAD_LIMIT) would wait for ever.
   const bool nested = omp_get_active_level() >= omp_get_max_active_levels();
-  if (T > 1 && (nested || omp_get_thread_limit() < T))
-    throw std::runtime_error("the engine needs a team of " + std::to_string(T) + " OpenMP threads, but " +
+  if (nthreads > 1 && (nested || omp_get_thread_limit() < nthreads))
+    throw std::runtime_error("the engine needs a team of " + std::to_string(nthreads) + " OpenMP threads, but " +
                              (nested ? std::string("it was called inside a parallel region that allows no nested team")
                                      : "OMP_THREAD_LIMIT is " + std::to_string(omp_get_thread_limit())));
   const double half_skin = 0.5 * nb_.options().skin;
   // Two slots per thread, by step parity: a thread may write the next step's results while
   // another still reads this step's.
-  if (static_cast<int>(slots.size()) < 2 * T) slots.resize(2 * T);
+  if (static_cast<int>(slots.size()) < 2 * nthreads) slots.resize(2 * nthreads);
   auto slot = [&](int t, std::int64_t step) -> StepSlot& { return slots[2 * t + (step & 1)]; };
 
-  // Grains [b, e): 0 = first half kick + drift, 1 = second + first half kick + drift,
-  // 2 = second half kick only; `halo`: first add the threads' halo forces (several threads);
-  // `first`: the thread's first range of this step (else its results add to the slot's).
-  auto update = [&](std::size_t b, std::size_t e, int mode, bool halo, StepSlot& sl, bool first) {
+  // Grains [b, e) get `kick` (enum Kick above); `halo`: first add the threads'
+  // halo forces (several threads); `first`: the thread's first range of this step (else its
+  // results add to the slot's).
+  auto update = [&](std::size_t b, std::size_t e, Kick kick, bool halo, StepSlot& sl, bool first) {
     Vec3* X = g_.x.data();
     Vec3* V = g_.v.data();
     Vec3* W = g_.w.data();
@@ -175,10 +185,10 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
     double gw = 0.0, vmax2 = 0.0;
     // The kernel adds contacts straight into g.f / g.t: once a drift has used the forces,
     // they are reset here to gravity and zero (the kernel then skips that pass). After a lone
-    // second half kick (mode 2) they stay: a call ends there, and set_gravity, snapshots and
+    // second half kick (Kick::Last) they stay: a call ends there, and set_gravity, snapshots and
     // checkpoints read them.
-    const bool reset = mode != 2;
-    if (halo) force_halo_add(g_, T, buf, b, e);
+    const bool reset = kick != Kick::Last;
+    if (halo) force_halo_add(g_, nthreads, buf, b, e);
     const Vec3 g = grav_;
     for (std::size_t i = b; i < e; ++i) {
       if (FIX[i]) {
@@ -190,11 +200,11 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
         F[i] = M[i] * g;
         TQ[i] = Vec3::Zero();
       }
-      if (mode >= 1) {
+      if (kick != Kick::First) {
         V[i] += dv;
         W[i] += dw;
       }
-      if (mode == 2) continue;
+      if (kick == Kick::Last) continue;
       V[i] += dv;
       W[i] += dw;
       const Vec3 dx = dt * V[i];
@@ -209,10 +219,10 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   // pairs reach (right after its own evaluation, no waiting), then, once all have met, those
   // in a lower thread's halo. The same order everywhere keeps the sums independent of where a
   // call begins or ends.
-  auto update_own = [&](int t, int mode, StepSlot& sl, bool halo, int part) {
+  auto update_own = [&](int t, Kick kick, StepSlot& sl, bool halo, Share part) {
     const ThreadScratch& S = buf.th[t];
-    if (part != 1) update(S.shared, S.end, mode, false, sl, true);
-    if (part != 0) update(S.begin, S.shared, mode, halo, sl, false);
+    if (part != Share::Halo) update(S.shared, S.end, kick, false, sl, true);
+    if (part != Share::Own) update(S.begin, S.shared, kick, halo, sl, false);
   };
   auto moved = [&](std::size_t b, std::size_t e) { return nb_.moved_past_half_skin(g_, b, e); };
   // After a drift: gravity's work (threads in order) and the rebuild decision, the same in
@@ -224,32 +234,32 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
   const double bound_limit = half_skin * (1.0 - kBoundMargin);
   auto after_drift = [&](double& bound, std::int64_t step) {
     double vmax2 = 0.0;
-    for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, slot(t, step).vmax2);
+    for (int t = 0; t < nthreads; ++t) vmax2 = std::max(vmax2, slot(t, step).vmax2);
     bound += std::sqrt(vmax2) * dt;
     return bound > bound_limit;
   };
   auto add_gravity_work = [&](std::int64_t step) {
-    for (int t = 0; t < T; ++t) tally_.gravity_work += slot(t, step).gw;
+    for (int t = 0; t < nthreads; ++t) tally_.gravity_work += slot(t, step).gw;
   };
   // The split among threads, from the list and the positions it was built at.
-  auto prepare = [&] { force_prepare(g_, list_, box_, T, buf, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
-  auto whole = [&](int mode) {  // one update of every grain, with the rebuild decision
-#pragma omp parallel num_threads(T)
+  auto prepare = [&] { force_prepare(g_, list_, box_, nthreads, buf, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
+  auto whole = [&](Kick kick) {  // one update of every grain, with the rebuild decision
+#pragma omp parallel num_threads(nthreads)
     {
       const int t = omp_get_thread_num();
       StepSlot& sl = slot(t, 0);
-      update_own(t, mode, sl, false, 2);
-      sl.moved = mode != 2 && moved(buf.th[t].begin, buf.th[t].end);
+      update_own(t, kick, sl, false, Share::All);
+      sl.moved = kick != Kick::Last && moved(buf.th[t].begin, buf.th[t].end);
     }
-    if (mode == 2) return false;
+    if (kick == Kick::Last) return false;
     add_gravity_work(0);
     bool any = false;
-    for (int t = 0; t < T; ++t) any |= slot(t, 0).moved != 0;
+    for (int t = 0; t < nthreads; ++t) any |= slot(t, 0).moved != 0;
     return after_drift(drift_bound_, 0) && any;
   };
 
   prepare();
-  bool rebuild = whole(0);
+  bool rebuild = whole(Kick::First);
   std::int64_t s = 0;
   while (s < nsteps) {
     if (rebuild) {
@@ -258,27 +268,27 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
       prepare();
     }
     if (record_last && s == nsteps - 1) {  // a record step: plain evaluation with records
-      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, T, true, buf, tally_, &elastic_, &records_,
+      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, nthreads, true, buf, tally_, &elastic_, &records_,
                               /*prepare=*/false);
       ++step_;
       time_ += dt;
       ++s;
-      whole(2);
+      whole(Kick::Last);
       break;
     }
     const std::int64_t stop_at = record_last ? nsteps - 1 : nsteps;
     std::int64_t s_end = s;
     bool rebuild_end = false;
     double bound_end = drift_bound_;
-    if (ws_->n_flags < T) {
-      ws_->halo_flags = std::make_unique<StepFlag[]>(T);
-      ws_->n_flags = T;
+    if (ws_->n_flags < nthreads) {
+      ws_->halo_flags = std::make_unique<StepFlag[]>(nthreads);
+      ws_->n_flags = nthreads;
     }
     StepFlag* halo_flags = ws_->halo_flags.get();
-    for (int t = 0; t < T; ++t) halo_flags[t].step.store(s, std::memory_order_relaxed);
+    for (int t = 0; t < nthreads; ++t) halo_flags[t].step.store(s, std::memory_order_relaxed);
     StepBarrier& barrier = *ws_->step_barrier;
-    barrier.reset(T);
-#pragma omp parallel num_threads(T)
+    barrier.reset(nthreads);
+#pragma omp parallel num_threads(nthreads)
     {
       const int t = omp_get_thread_num();
       std::int64_t sl = s;
@@ -287,31 +297,31 @@ void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
         force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, buf, t, /*preset=*/true,
                                      [&] { halo_flags[t].publish(sl + 1); });
         ++sl;
-        const int mode = sl < nsteps ? 1 : 2;
+        const Kick kick = sl < nsteps ? Kick::Between : Kick::Last;
         StepSlot& mine = slot(t, sl);
         mine.tally = buf.th[t].tally;
-        update_own(t, mode, mine, false, 0);  // the grains only this thread's pairs reach
+        update_own(t, kick, mine, false, Share::Own);  // the grains only this thread's pairs reach
         // The grains in a lower thread's halo, once that thread has written it (and reads
         // them no more this step).
         for (int u = 0; u < t; ++u)
           if (buf.th[u].hi > buf.th[t].begin) halo_flags[u].wait_for(sl);
-        update_own(t, mode, mine, T > 1, 1);
+        update_own(t, kick, mine, nthreads > 1, Share::Halo);
         barrier.wait();
         if (t == 0) {
-          for (int u = 0; u < T; ++u) add_dissipation(tally_, slot(u, sl).tally);
+          for (int u = 0; u < nthreads; ++u) add_dissipation(tally_, slot(u, sl).tally);
           ++step_;
           time_ += dt;
         }
         bool again = false;
-        if (mode == 1) {
+        if (kick == Kick::Between) {
           if (t == 0) add_gravity_work(sl);
           if (after_drift(bound, sl)) {
             mine.moved = moved(buf.th[t].begin, buf.th[t].end);
             barrier.wait();
-            for (int k = 0; k < T; ++k) again |= slot(k, sl).moved != 0;
+            for (int k = 0; k < nthreads; ++k) again |= slot(k, sl).moved != 0;
           }
         }
-        if (mode == 2 || again || sl >= stop_at) {
+        if (kick == Kick::Last || again || sl >= stop_at) {
           if (t == 0) {
             s_end = sl;
             rebuild_end = again;

@@ -88,6 +88,14 @@ struct RawAtom {
   bool has_velocity = false;
 };
 
+struct Header {
+  std::size_t n = 0;             // atoms
+  long long ntypes = 0;          // atom types
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  std::string first_section;     // the keyword line that ends the header ("" at the end of file)
+  std::string first_comment;     // and its comment
+};
+
 }  // namespace
 
 bool is_hdf5_file(const std::string& path) {
@@ -97,25 +105,19 @@ bool is_hdf5_file(const std::string& path) {
   return f.gcount() == 8 && std::equal(sig, sig + 8, "\x89HDF\r\n\x1a\n");
 }
 
-LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
-  Reader r;
-  r.path = path;
-  r.in.open(path);
-  if (!r.in) throw LammpsDataError("cannot open '" + path + "'");
-  LammpsData out;
-  std::string body, comment;
-  if (!r.next(body, comment)) r.fail("empty file");
-  out.title = trim(body + (comment.empty() ? "" : "#" + comment));
+namespace {
 
-  // ---- header: counts and box, up to the first section keyword ----
+// The header: counts and box, up to the first section keyword.
+Header read_header(Reader& r) {
+  std::string body, comment;
+  Header h;
   long long natoms = -1, ntypes = -1;
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool have_box[3] = {false, false, false};
-  std::string section;
   while (r.next(body, comment)) {
     if (trim(body).empty()) continue;
     if (is_section_line(body)) {
-      section = trim(body);
+      h.first_section = trim(body);
+      h.first_comment = comment;  // "Atoms # sphere": the style
       break;
     }
     const auto t = tokens(body);
@@ -133,9 +135,9 @@ LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
       if (ntypes < 1 || ntypes > 1000) r.fail("atom type count " + t[0] + " outside [1, 1000]");
     } else if (t.size() == 4 && (keyword(2) == "xlo xhi" || keyword(2) == "ylo yhi" || keyword(2) == "zlo zhi")) {
       const int d = t[2][0] - 'x';
-      lo[d] = to_double(r, t[0], "box bound");
-      hi[d] = to_double(r, t[1], "box bound");
-      if (!(hi[d] > lo[d])) r.fail("box bounds " + t[0] + " " + t[1] + " are not increasing");
+      h.lo[d] = to_double(r, t[0], "box bound");
+      h.hi[d] = to_double(r, t[1], "box bound");
+      if (!(h.hi[d] > h.lo[d])) r.fail("box bounds " + t[0] + " " + t[1] + " are not increasing");
       have_box[d] = true;
     } else if (t.size() == 6 && keyword(3) == "xy xz yz") {
       for (int k = 0; k < 3; ++k)
@@ -152,9 +154,17 @@ LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
   if (ntypes < 0) r.fail("the header gives no 'N atom types' line");
   for (int d = 0; d < 3; ++d)
     if (!have_box[d]) r.fail(std::string("the header gives no ") + "xyz"[d] + "lo " + "xyz"[d] + "hi line");
-  const std::size_t n = static_cast<std::size_t>(natoms);
+  h.n = static_cast<std::size_t>(natoms);
+  h.ntypes = ntypes;
+  return h;
 
-  // ---- sections ----
+}
+
+// The Atoms and Velocities sections (Masses and Pair Coeffs skipped), atoms in file order.
+std::vector<RawAtom> read_sections(Reader& r, const Header& h) {
+  const std::size_t n = h.n;
+  const long long ntypes = h.ntypes;
+  std::string section = h.first_section, body, comment = h.first_comment;
   std::vector<RawAtom> atoms;
   std::unordered_map<long long, std::size_t> index;
   bool seen_atoms = false, seen_vel = false;
@@ -228,22 +238,26 @@ LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
   if (!seen_atoms) r.fail("no Atoms section");
   if (atoms.size() != n)
     r.fail("the Atoms section lists " + std::to_string(atoms.size()) + " atoms, the header " + std::to_string(n));
+  return atoms;
+}
 
-  // ---- to grains, by atom id ----
+// The grains ordered by atom id, positions shifted so the box starts at 0.
+void to_grains(const std::vector<RawAtom>& atoms, const Header& h, const LammpsTypes& types, LammpsData& out) {
+  const std::size_t n = atoms.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t(0));
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return atoms[a].id < atoms[b].id; });
-  out.box.lx = hi[0] - lo[0];
-  out.box.ly = hi[1] - lo[1];
-  out.zlo = lo[2];
-  out.zhi = hi[2];
+  out.box.lx = h.hi[0] - h.lo[0];
+  out.box.ly = h.hi[1] - h.lo[1];
+  out.zlo = h.lo[2];
+  out.zhi = h.hi[2];
   Grains& g = out.grains;
   g.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const RawAtom& a = atoms[order[k]];
     const bool fixed = types.frozen.count(a.type) > 0;
     const double r = 0.5 * a.diameter;
-    Vec3 x(a.x[0] - lo[0], a.x[1] - lo[1], a.x[2]);
+    Vec3 x(a.x[0] - h.lo[0], a.x[1] - h.lo[1], a.x[2]);
     g.image_x[k] = a.image[0] + Box::wrap(x.x(), out.box.lx);
     g.image_y[k] = a.image[1] + Box::wrap(x.y(), out.box.ly);
     g.x[k] = x;
@@ -258,6 +272,22 @@ LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
     g.fixed[k] = fixed ? 1 : 0;
     g.id[k] = static_cast<std::int32_t>(k);
   }
+}
+
+}  // namespace
+
+LammpsData read_lammps_data(const std::string& path, const LammpsTypes& types) {
+  Reader r;
+  r.path = path;
+  r.in.open(path);
+  if (!r.in) throw LammpsDataError("cannot open '" + path + "'");
+  LammpsData out;
+  std::string body, comment;
+  if (!r.next(body, comment)) r.fail("empty file");
+  out.title = trim(body + (comment.empty() ? "" : "#" + comment));
+  const Header h = read_header(r);
+  const std::vector<RawAtom> atoms = read_sections(r, h);
+  to_grains(atoms, h, types, out);
   return out;
 }
 

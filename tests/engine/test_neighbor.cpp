@@ -96,17 +96,17 @@ TEST(Neighbor, TooSmallBoxIsRefused) {
   g.add(Vec3(1, 1, 1), 0.5, 1.9, false);
   NeighborBuilder nb(NeighborOptions{});
   PairList L;
-  // The cut is 2 r_max + skin = 2.3 d: a 2.5 d wide box holds one cell across, not the three
+  // The cut is 2 r_max + skin = 1.2 d: a 2.5 d wide box holds two cells across, not the three
   // the minimum-image search needs. The message names the box and the cell size.
   try {
     nb.build(g, Box{2.5, 10.0}, L);
     FAIL() << "a box narrower than three neighbour cells was accepted";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("box (2.500000 x 10.000000) is smaller than three neighbour cells of 2.3"), std::string::npos)
+    EXPECT_NE(m.find("box (2.500000 x 10.000000) is smaller than three neighbour cells of 1.200000"), std::string::npos)
         << m;
   }
   EXPECT_EQ(L.size(), 0u);  // nothing was built
-  // Three cells across in both directions is enough.
-  EXPECT_NO_THROW(nb.build(g, Box{3 * 2.3, 3 * 2.3}, L));
+  // Three cells across in both directions are enough.
+  EXPECT_NO_THROW(nb.build(g, Box{4.0, 4.0}, L));
 }

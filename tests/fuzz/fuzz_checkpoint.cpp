@@ -13,6 +13,7 @@
 
 #include "io/checkpoint.hpp"
 #include "io/file_seal.hpp"
+#include "measure/observer.hpp"
 
 namespace {
 // Reads every array an observer saved, the way an observer's load() would.

@@ -10,6 +10,7 @@
 #include "io/checkpoint.hpp"
 #include "io/file_seal.hpp"
 #include "io/state_file.hpp"
+#include "measure/observer.hpp"
 
 namespace {
 struct Saved : chute::Observer {

@@ -15,6 +15,7 @@
 #include "io/checkpoint.hpp"
 #include "io/file_seal.hpp"
 #include "io/state_file.hpp"
+#include "measure/observer.hpp"
 #include "run_util.hpp"
 
 namespace chute {

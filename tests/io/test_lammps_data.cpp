@@ -119,15 +119,15 @@ TEST(LammpsData, ConvertRoundTripKeepsEveryGrain) {
     write_state_atomic(dir + "/state.h5", e.state(), StateMeta{box, 0.0, ""});
   }
   const EngineState before = read_state(dir + "/state.h5");
-  ASSERT_EQ(testing::run_chutelab("convert " + dir + "/state.h5 " + dir + "/g.data"), 0);
-  ASSERT_EQ(testing::run_chutelab("convert " + dir + "/g.data " + dir + "/back.h5"), 0);
+  ASSERT_EQ(chute::testing::run_chutelab("convert " + dir + "/state.h5 " + dir + "/g.data"), 0);
+  ASSERT_EQ(chute::testing::run_chutelab("convert " + dir + "/g.data " + dir + "/back.h5"), 0);
   StateMeta meta;
   const EngineState after = read_state(dir + "/back.h5", &meta);
   EXPECT_EQ(meta.box.lx, box.lx);
   EXPECT_EQ(meta.box.ly, box.ly);
   expect_same_grains(before.grains, after.grains);
   const auto mtime = fs::last_write_time(dir + "/g.data");
-  EXPECT_EQ(testing::run_chutelab("convert " + dir + "/state.h5 " + dir + "/g.data"), 2);
+  EXPECT_EQ(chute::testing::run_chutelab("convert " + dir + "/state.h5 " + dir + "/g.data"), 2);
   EXPECT_EQ(fs::last_write_time(dir + "/g.data"), mtime);
   fs::remove_all(dir);
 }

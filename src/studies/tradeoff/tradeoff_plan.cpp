@@ -62,6 +62,60 @@ std::string stiffness_label(double k) {
   return num(k);
 }
 
+namespace {
+
+// Warm start: one preparation run per distinct box; each point learns its run.
+void add_preparation_runs(TradeoffPlan& p, const TradeoffOptions& o, const Scene& sc,
+                          const std::vector<std::string>& stages) {
+  std::vector<std::pair<double, double>> boxes;  // of each preparation run
+  for (auto& t : p.points) {
+    int found = -1;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      if (boxes[k].first == t.lx && boxes[k].second == t.ly) found = int(k);
+    if (found < 0) {
+      SweepPoint pp;
+      pp.name = "prepare_" + folder_text(num(t.lx)) + "x" + folder_text(num(t.ly));
+      pp.sets = {"box.lx=" + num(t.lx), "box.ly=" + num(t.ly),
+                 "contact.k_n=" + num(o.prepare_k_n > 0 ? o.prepare_k_n : sc.num("contact.k_n")),
+                 "time.n_c=" + num(o.prepare_n_c), "time.dt=0"};
+      for (auto& kv : fidelity_field_overrides("relax_duration", o.prepare, stages)) pp.sets.push_back(kv);
+      for (auto& kv : fidelity_field_overrides("measure_duration", 0.0, stages)) pp.sets.push_back(kv);
+      pp.sets.push_back("name=\"" + p.name + "-" + pp.name + "\"");
+      pp.varied = {{"box", num(t.lx) + " x " + num(t.ly)}};
+      boxes.emplace_back(t.lx, t.ly);
+      found = int(p.prepare.points.size());
+      p.prepare.points.push_back(pp);
+    }
+    t.prepare = found;
+  }
+}
+
+// The study's runs as points of the ladder sweep: their overrides of the scene.
+void add_ladder_points(TradeoffPlan& p, const std::vector<std::string>& stages, const std::string& out_dir,
+                       bool link_prepared) {
+  for (const auto& t : p.points) {
+    SweepPoint pt;
+    pt.name = t.name;
+    pt.sets = {"contact.k_n=" + num(t.k_n), "time.n_c=" + num(t.n_c), "time.dt=0", "box.lx=" + num(t.lx),
+               "box.ly=" + num(t.ly)};
+    for (auto& kv : fidelity_field_overrides("measure_duration", t.t_avg, stages)) pt.sets.push_back(kv);
+    for (auto& kv : fidelity_field_overrides("relax_duration", t.t_relax, stages)) pt.sets.push_back(kv);
+    if (t.prepare >= 0) {
+      for (auto& kv : fidelity_field_overrides("erase_duration", 0.0, stages)) pt.sets.push_back(kv);
+      if (link_prepared) {
+        const fs::path st = fs::absolute(fs::path(out_dir) / p.prepare.points[std::size_t(t.prepare)].name /
+                                         "final_state.h5").lexically_normal();
+        pt.sets.push_back("initial_state=\"" + st.string() + "\"");
+      }
+    }
+    pt.sets.push_back("name=\"" + p.name + "-" + t.name + "\"");
+    pt.varied = {{"point", t.name}};
+    p.ladder.points.push_back(pt);
+  }
+}
+
+}  // namespace
+
 TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions& o, const std::string& out_dir,
                            bool link_prepared) {
   for (const auto& a : o.axes)
@@ -158,50 +212,8 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   p.prepare = make_spec(p.name + "-prepare");
   p.ladder = make_spec(p.name + "-tradeoff");
 
-  // Warm start: one preparation run per distinct box.
-  if (warm) {
-    std::vector<std::pair<double, double>> boxes;  // of each preparation run
-    for (auto& t : p.points) {
-      int found = -1;
-      for (std::size_t k = 0; k < boxes.size(); ++k)
-        if (boxes[k].first == t.lx && boxes[k].second == t.ly) found = int(k);
-      if (found < 0) {
-        SweepPoint pp;
-        pp.name = "prepare_" + folder_text(num(t.lx)) + "x" + folder_text(num(t.ly));
-        pp.sets = {"box.lx=" + num(t.lx), "box.ly=" + num(t.ly),
-                   "contact.k_n=" + num(o.prepare_k_n > 0 ? o.prepare_k_n : sc.num("contact.k_n")),
-                   "time.n_c=" + num(o.prepare_n_c), "time.dt=0"};
-        for (auto& kv : fidelity_field_overrides("relax_duration", o.prepare, stages)) pp.sets.push_back(kv);
-        for (auto& kv : fidelity_field_overrides("measure_duration", 0.0, stages)) pp.sets.push_back(kv);
-        pp.sets.push_back("name=\"" + p.name + "-" + pp.name + "\"");
-        pp.varied = {{"box", num(t.lx) + " x " + num(t.ly)}};
-        boxes.emplace_back(t.lx, t.ly);
-        found = int(p.prepare.points.size());
-        p.prepare.points.push_back(pp);
-      }
-      t.prepare = found;
-    }
-  }
-
-  for (const auto& t : p.points) {
-    SweepPoint pt;
-    pt.name = t.name;
-    pt.sets = {"contact.k_n=" + num(t.k_n), "time.n_c=" + num(t.n_c), "time.dt=0", "box.lx=" + num(t.lx),
-               "box.ly=" + num(t.ly)};
-    for (auto& kv : fidelity_field_overrides("measure_duration", t.t_avg, stages)) pt.sets.push_back(kv);
-    for (auto& kv : fidelity_field_overrides("relax_duration", t.t_relax, stages)) pt.sets.push_back(kv);
-    if (t.prepare >= 0) {
-      for (auto& kv : fidelity_field_overrides("erase_duration", 0.0, stages)) pt.sets.push_back(kv);
-      if (link_prepared) {
-        const fs::path st = fs::absolute(fs::path(out_dir) / p.prepare.points[std::size_t(t.prepare)].name /
-                                         "final_state.h5").lexically_normal();
-        pt.sets.push_back("initial_state=\"" + st.string() + "\"");
-      }
-    }
-    pt.sets.push_back("name=\"" + p.name + "-" + t.name + "\"");
-    pt.varied = {{"point", t.name}};
-    p.ladder.points.push_back(pt);
-  }
+  if (warm) add_preparation_runs(p, o, sc, stages);
+  add_ladder_points(p, stages, out_dir, link_prepared);
   return p;
 }
 

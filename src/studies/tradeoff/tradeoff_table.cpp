@@ -1,10 +1,11 @@
 #include "studies/tradeoff/tradeoff_table.hpp"
-#include "io/profile_files.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+
+#include "io/profile_files.hpp"
 
 namespace chute {
 
