@@ -71,8 +71,11 @@ endfunction()
 
 # What does not draw: the contact law's parts, the engine, the chute, measuring, files.
 chutelab_layer(model model Eigen3::Eigen)
-target_compile_definitions(chutelab_model INTERFACE CHUTELAB_VERSION="${PROJECT_VERSION}"
-  CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(chutelab_model INTERFACE CHUTELAB_VERSION="${PROJECT_VERSION}")
+# The source tree's path goes into one file only (install_paths.cpp; tests/test_paths.cpp for the
+# tests): every other object is then the same in every checkout, and ccache shares it.
+set_source_files_properties(src/run/install_paths.cpp PROPERTIES
+  COMPILE_DEFINITIONS CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 chutelab_layer(engine engine chutelab_model OpenMP::OpenMP_CXX)
 chutelab_layer(chute chute chutelab_engine)
 chutelab_layer(measure measure chutelab_engine nlohmann_json::nlohmann_json)
@@ -142,12 +145,12 @@ if(CHUTELAB_TESTS)
   include(GoogleTest)
   # tests/<layer>/test_<unit>.cpp, mirroring src/; the fixtures they share are in tests/.
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*/test_*.cpp)
-  add_executable(chutelab_tests ${TEST_SOURCES})
+  add_executable(chutelab_tests ${TEST_SOURCES} tests/test_paths.cpp)
   target_include_directories(chutelab_tests PRIVATE tests)
   target_link_libraries(chutelab_tests PRIVATE chutelab_cli GTest::gtest GTest::gtest_main)
   set_target_properties(chutelab_tests PROPERTIES ENABLE_EXPORTS ON)
-  target_compile_definitions(chutelab_tests PRIVATE
-    CHUTELAB_BINARY="$<TARGET_FILE:chutelab>" CHUTELAB_SCENES="${CMAKE_SOURCE_DIR}/scenes")
+  set_source_files_properties(tests/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+    "CHUTELAB_BINARY=\"$<TARGET_FILE:chutelab>\";CHUTELAB_SCENES=\"${CMAKE_SOURCE_DIR}/scenes\";CHUTELAB_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
   add_dependencies(chutelab_tests chutelab)
   gtest_discover_tests(chutelab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()

@@ -1,4 +1,5 @@
 #pragma once
+#include "test_paths.hpp"
 // Shared helpers of the measurement tests: hand-built snapshots, and tiny scenes run through
 // the real `chutelab` binary (bases cached in one temporary folder for all tests).
 #include <fcntl.h>
@@ -60,7 +61,7 @@ inline std::string write_scene(const std::string& dir, const std::string& name, 
 
 // Runs `chutelab ARGS` quietly; returns the exit code.
 inline int run_chutelab(const std::string& args) {
-  const std::string cmd = std::string(CHUTELAB_BINARY) + " " + args + " > /dev/null 2>&1";
+  const std::string cmd = std::string(test_paths::binary) + " " + args + " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -84,7 +85,7 @@ inline std::string tiny_chute(double h, const std::string& rest) {
 inline std::string cached_run(const std::string& name, const std::string& scene_body,
                               const std::string& extra_args = "-j 1") {
   struct stat st {};
-  ::stat(CHUTELAB_BINARY, &st);
+  ::stat(test_paths::binary, &st);
   const std::string key = scene_body + extra_args + std::to_string(st.st_mtime) + std::to_string(st.st_size);
   std::ostringstream h;
   h << std::hex << std::hash<std::string>{}(key);

@@ -1,4 +1,5 @@
 #pragma once
+#include "test_paths.hpp"
 // Helpers for tests that run the real `chutelab` binary: tiny scenes, child processes that
 // can be killed, and a bit-for-bit comparison of two HDF5 files.
 #include <fcntl.h>
@@ -78,7 +79,7 @@ struct Limits {
 class Child {
  public:
   Child(const std::vector<std::string>& args, const std::string& log, Limits lim = {}) : log_(log) {
-    std::vector<std::string> full{CHUTELAB_BINARY};
+    std::vector<std::string> full{test_paths::binary};
     full.insert(full.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& a : full) argv.push_back(const_cast<char*>(a.c_str()));
@@ -152,9 +153,9 @@ inline int run_cli(const std::vector<std::string>& args, std::string* out = null
 inline std::string shared_run(const std::string& name, const std::string& scene_text,
                               const std::vector<std::string>& args, std::string* out) {
   std::error_code ec;
-  const auto bin_time = fs::last_write_time(CHUTELAB_BINARY, ec).time_since_epoch().count();
+  const auto bin_time = fs::last_write_time(test_paths::binary, ec).time_since_epoch().count();
   const std::size_t key = std::hash<std::string>{}(scene_text + "|" + std::to_string(bin_time) + "|" +
-                                                   std::to_string(fs::file_size(CHUTELAB_BINARY, ec)));
+                                                   std::to_string(fs::file_size(test_paths::binary, ec)));
   const fs::path base = fs::path(::testing::TempDir()) / ("chutelab-shared-" + name + "-" + std::to_string(key));
   const int lock = ::open((base.string() + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ::flock(lock, LOCK_EX);

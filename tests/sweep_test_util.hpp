@@ -1,4 +1,5 @@
 #pragma once
+#include "test_paths.hpp"
 // Shared by the sweep tests: a temporary folder, the tiny chute and its fidelity, file helpers.
 #include <gtest/gtest.h>
 
@@ -71,6 +72,6 @@ inline int sh(const std::string& cmd, std::string* out = nullptr) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-inline std::string chutelab() { return CHUTELAB_BINARY; }
+inline std::string chutelab() { return test_paths::binary; }
 
 }  // namespace chute::sweep_test

@@ -38,7 +38,7 @@ void add_reproduce_command(CLI::App& app) {
     if (o->sweeps_dir.empty()) o->sweeps_dir = scenes_dir() + "/converged";
     if (o->check_script.empty())
       for (const fs::path& p : {fs::path(o->sweeps_dir) / "../../scripts", fs::path(o->sweeps_dir) / "../scripts",
-                                fs::path(CHUTELAB_SOURCE_DIR) / "scripts"})
+                                fs::path(source_dir()) / "scripts"})
         if (fs::is_regular_file(p / "reproduction_check.py")) {
           o->check_script = fs::canonical(p / "reproduction_check.py").string();
           break;

@@ -25,4 +25,6 @@ std::string bench_dir() {
   return std::string(CHUTELAB_SOURCE_DIR) + "/bench";
 }
 
+std::string source_dir() { return CHUTELAB_SOURCE_DIR; }
+
 }  // namespace chute

@@ -9,5 +9,7 @@ namespace chute {
 std::string scenes_dir();
 // Folder of the benchmark's LAMMPS/LIGGGHTS input templates (bench/).
 std::string bench_dir();
+// The source tree this binary was built from (its scripts/ hold the reproduction's checks).
+std::string source_dir();
 
 }  // namespace chute

@@ -1,5 +1,6 @@
 // The classroom demo: its file format and validation, the paradox judgement, and the driver end
 // to end on a tiny chute (two μ values side by side) whose summary must quote the runs' numbers.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -188,7 +189,7 @@ TEST(DemoDriver, TinyDemoEndToEnd) {
 }
 
 TEST(DemoFile, ShippedDemoIsValidAndShowsTheRange) {
-  const DemoSpec d = read_demo_file(std::string(CHUTELAB_SCENES) + "/demo/mu_paradox.toml");
+  const DemoSpec d = read_demo_file(std::string(test_paths::scenes) + "/demo/mu_paradox.toml");
   ASSERT_GE(d.mu.size(), 3u);
   const auto [lo, hi] = std::minmax_element(d.mu.begin(), d.mu.end());
   EXPECT_LE(*lo, 0.3);
@@ -205,6 +206,6 @@ TEST(DemoFile, ShippedDemoIsValidAndShowsTheRange) {
     EXPECT_DOUBLE_EQ(s.num("contact.mu"), mu);
     EXPECT_NO_THROW(chute_config(s));
   }
-  const Scene live = Scene::from_file(std::string(CHUTELAB_SCENES) + "/demo/live.toml");
+  const Scene live = Scene::from_file(std::string(test_paths::scenes) + "/demo/live.toml");
   EXPECT_NO_THROW(chute_config(live));
 }

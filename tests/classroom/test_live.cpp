@@ -1,4 +1,5 @@
 // Live mode: command parsing, and the real binary steered through its standard input.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,7 +44,7 @@ TEST(LiveMode, SteeredThroughStandardInput) {
                                     "[time]\nn_c = 20\n[base]\npack_height = 5.0\ncache_dir = \"" +
                                         (d / "cache").string() + "\"\n[flow]\ntheta_deg = 26.0\n";
   std::ofstream(d / "commands.txt") << "set mu 0.8\nfly away\nset theta 27\npause\ncolor velocity\nresume\nsnapshot\nhelp\nquit\n";
-  const std::string cmd = std::string(CHUTELAB_BINARY) + " live " + (d / "tiny.toml").string() + " --out " +
+  const std::string cmd = std::string(test_paths::binary) + " live " + (d / "tiny.toml").string() + " --out " +
                           (d / "live").string() + " -j 1 --settle 0.5 --frame-interval 0.2 < " +
                           (d / "commands.txt").string() + " > " + (d / "out.txt").string() + " 2> " +
                           (d / "err.txt").string();
@@ -76,7 +77,7 @@ TEST(LiveMode, SteeredThroughStandardInput) {
     EXPECT_NE(log.str().find(c), std::string::npos) << c;
   EXPECT_NE(out.str().find("paused"), std::string::npos);
   // Replaying the log reproduces the same parameter changes.
-  const std::string rep = std::string(CHUTELAB_BINARY) + " live " + (d / "tiny.toml").string() + " --out " +
+  const std::string rep = std::string(test_paths::binary) + " live " + (d / "tiny.toml").string() + " --out " +
                           (d / "replay").string() + " -j 1 --settle 0.5 --frame-interval 0.2 --duration 1 --replay " +
                           (d / "live" / "commands.log").string() + " < /dev/null > /dev/null 2>&1";
   EXPECT_EQ(std::system(rep.c_str()), 0);

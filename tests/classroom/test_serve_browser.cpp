@@ -2,6 +2,7 @@
 // protocol by tests/browser/drive_page.py (python3-websocket), moves the μ slider, pauses and
 // checks a screenshot; then the lesson's log holds the page's commands. Skipped, with a
 // message, where chromium or python3-websocket is not installed (scripts/setup.sh installs both).
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -39,7 +40,7 @@ TEST(ServeBrowser, SliderPauseAndScreenshotInHeadlessChromium) {
   fs::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // The server reads commands from the fifo (kept open below), like a terminal.
-  const std::string cmd = std::string(CHUTELAB_BINARY) + " serve " + scene + " --port 0 -j 1 --settle 0.5 " +
+  const std::string cmd = std::string(test_paths::binary) + " serve " + scene + " --port 0 -j 1 --settle 0.5 " +
                           "--frame-interval 0.25 --out " + d + "/lesson < " + fifo.string() + " > " + d +
                           "/out.txt 2> " + d + "/err.txt";
   std::thread server([cmd, d] {
@@ -70,7 +71,7 @@ TEST(ServeBrowser, SliderPauseAndScreenshotInHeadlessChromium) {
   ASSERT_FALSE(url.empty()) << "serve printed no URL: " << slurp(d + "/out.txt") << slurp(d + "/err.txt");
   EXPECT_NE(url.find("http://127.0.0.1:"), std::string::npos) << "bound to the loopback by default: " << url;
   const std::string shot = d + "/screenshot.png";
-  const std::string drive = "/usr/bin/python3 " + std::string(CHUTELAB_SOURCE_DIR) + "/tests/browser/drive_page.py " +
+  const std::string drive = "/usr/bin/python3 " + std::string(test_paths::source_dir) + "/tests/browser/drive_page.py " +
                             url + " " + shot + " > " + d + "/drive.txt 2>&1";
   const int rc = std::system(drive.c_str());
   keyboard << "quit" << std::endl;

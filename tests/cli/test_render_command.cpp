@@ -1,6 +1,7 @@
 // The render command end to end on a tiny run: a picture of the last frame from the run
 // folder's vtk/ series, a movie of all frames, snapshots during the run, and clear refusals
 // (exit code 2) for a frame that does not exist or a folder without frames.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -22,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string& args) {
-  const std::string cmd = "env -u DISPLAY " + std::string(CHUTELAB_BINARY) + " " + args + " > /dev/null 2>&1";
+  const std::string cmd = "env -u DISPLAY " + std::string(test_paths::binary) + " " + args + " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }

@@ -1,5 +1,6 @@
 // Files from elsewhere are read in a child process first: an exception there is an error
 // message here, a crash there (libhdf5 on a malformed file) is an error message too.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -19,7 +20,7 @@ using namespace testing_util;
 
 // Inputs on which libhdf5 1.10.8 reads out of bounds while decoding an attribute message
 // (found by tests/fuzz/fuzz_state); a fixed libhdf5 refuses them with an ordinary error.
-const std::string kCrashes = std::string(CHUTELAB_SOURCE_DIR) + "/tests/fuzz/known_libhdf5_crashes/";
+const std::string kCrashes = std::string(test_paths::source_dir) + "/tests/fuzz/known_libhdf5_crashes/";
 
 std::string guarded_error(const std::function<void()>& f) {
   try {
@@ -59,7 +60,7 @@ TEST(GuardedRead, MalformedHdf5FilesDoNotEndTheProgram) {
 TEST(GuardedRead, UnreadableInitialStateIsBadInputBeforeAnythingRuns) {
   // A state file cut in half: the child's error becomes the run's message, exit code 2.
   const std::string dir = fresh_dir("guarded");
-  const std::string good = std::string(CHUTELAB_SOURCE_DIR) + "/tests/fuzz/corpus_state/friction-state.h5";
+  const std::string good = std::string(test_paths::source_dir) + "/tests/fuzz/corpus_state/friction-state.h5";
   std::string bytes = read_file(good);
   ASSERT_GT(bytes.size(), 1000u) << good;
   write_file(dir + "/half.h5", bytes.substr(0, bytes.size() / 2));

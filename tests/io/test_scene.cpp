@@ -1,4 +1,5 @@
 // Scene parsing: defaults, overrides, and errors that name the key, the value and the range.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include "run/configure.hpp"
@@ -86,7 +87,7 @@ TEST(Scene, TimeStepBeyondStabilityIsRefusedWithTheBound) {
 }
 
 TEST(Scene, DocsListEveryKey) {
-  std::ifstream f(std::string(CHUTELAB_SOURCE_DIR) + "/docs/scenes.md");
+  std::ifstream f(std::string(test_paths::source_dir) + "/docs/scenes.md");
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string doc = ss.str();

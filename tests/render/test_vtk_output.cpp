@@ -1,6 +1,7 @@
 // ParaView files: what is written reads back (VTK's own readers) with every array, the right
 // counts and the state's values; periodic contacts have the documented geometry; the
 // collections list every frame; writing them leaves the trajectory unchanged.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -239,7 +240,7 @@ TEST(VtkOutput, WritingDoesNotChangeTheTrajectory) {
          "measure_duration = 1.0\n";
   }
   auto run = [&](const std::string& out, const std::string& extra) {
-    const std::string cmd = std::string(CHUTELAB_BINARY) + " run " + (dir / "tiny.toml").string() + " -q -j 1 --out " +
+    const std::string cmd = std::string(test_paths::binary) + " run " + (dir / "tiny.toml").string() + " -q -j 1 --out " +
                             (dir / out).string() + " " + extra + " > /dev/null 2>&1";
     return std::system(cmd.c_str());
   };

@@ -1,4 +1,5 @@
 // A tiny chute end to end through the real binary: run folder, summary, state, errors.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -49,7 +50,7 @@ measure_duration = 1.0
 
 int run(const std::string& args, std::string* out = nullptr) {
   const std::string log = (fs::temp_directory_path() / ("chutelab-test-out-" + std::to_string(::getpid()))).string();
-  const int rc = std::system((std::string(CHUTELAB_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  const int rc = std::system((std::string(test_paths::binary) + " " + args + " > " + log + " 2>&1").c_str());
   if (out) {
     std::ifstream f(log);
     std::stringstream ss;

@@ -1,6 +1,7 @@
 // Sweeps end to end through the binary: four tiny runs locally and under mpirun giving the same
 // table, resume skipping finished runs, failing points reported while the others finish, an
 // interrupted sweep, and exit code 2 for bad sweep files.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -214,7 +215,7 @@ TEST(SweepRun, AnInterruptedSweepStopsItsRunsAndSaysSo) {
   if (pid == 0) {
     const std::string file = (t.dir / "sweep.toml").string();
     ::freopen(log.c_str(), "w", stdout);
-    ::execl(CHUTELAB_BINARY, "chutelab", "sweep", file.c_str(), "--jobs", "2", "--threads-per-run", "1", "--out",
+    ::execl(test_paths::binary, "chutelab", "sweep", file.c_str(), "--jobs", "2", "--threads-per-run", "1", "--out",
             out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }

@@ -1,6 +1,7 @@
 // Sweep files and tables: expansion of a sweep file into points (products, ranges, zips, linked
 // keys, fidelity), its strict errors, the ready paper sweeps, and the combined table and figure
 // tables on constructed results.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -138,7 +139,7 @@ TEST(SweepSpec, BadSweepFilesNameTheKeyAndSuggest) {
 
 TEST(SweepSpec, ThePaperSweepsAreValidAndDocumented) {
   // Every point of every ready sweep has a valid scene, at each fidelity.
-  const fs::path paper = fs::path(CHUTELAB_SCENES) / "paper";
+  const fs::path paper = fs::path(test_paths::scenes) / "paper";
   const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 91}, {"profiles_theta.toml", 5},
                                                      {"profiles_height.toml", 5}, {"profiles_stiffness.toml", 3},
                                                      {"mu_effect.toml", 27}};
@@ -156,14 +157,14 @@ TEST(SweepSpec, ThePaperSweepsAreValidAndDocumented) {
   const SweepSpec kn = SweepSpec::from_file((paper / "profiles_stiffness.toml").string(), "paper");
   EXPECT_NE(kn.points[0].sets.back().find("k0-100"), std::string::npos);
   // docs/sweeps.md lists every key of the sweep file.
-  const std::string doc = read(fs::path(CHUTELAB_SOURCE_DIR) / "docs" / "sweeps.md");
+  const std::string doc = read(fs::path(test_paths::source_dir) / "docs" / "sweeps.md");
   for (auto& k : sweep_keys()) EXPECT_NE(doc.find("| `" + k.path + "` |"), std::string::npos) << k.path;
 }
 
 TEST(SweepSpec, TheReproductionSweepsAreValidAndReduced) {
   // scenes/reproduction made docs/reproduction.md: each point valid, and the fidelity line says
   // it is the adjusted fast preset at n_c = 20 (what the doc states).
-  const fs::path dir = fs::path(CHUTELAB_SCENES) / "reproduction";
+  const fs::path dir = fs::path(test_paths::scenes) / "reproduction";
   const std::map<std::string, std::size_t> points = {{"phase_diagram.toml", 28}, {"profiles_theta.toml", 5},
                                                      {"profiles_height.toml", 5}, {"profiles_stiffness.toml", 3},
                                                      {"mu_effect.toml", 9},       {"mu_angles.toml", 5}};

@@ -1,6 +1,7 @@
 // The speed–accuracy study: deviations and their noise on constructed runs with known answers,
 // the plan of a study (ladders, warm start), the table built from run folders, and a tiny study
 // end to end through the binary.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -243,7 +244,7 @@ std::string read_text(const std::string& path) {
 TEST(Health, RunPrintsEnergyResidualAndOverlaps) {
   const std::string dir = testing::temp_dir("health-print");
   const std::string scene = tiny_scene(dir);
-  const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(CHUTELAB_BINARY) + " run " + scene + " --out " + dir +
+  const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(test_paths::binary) + " run " + scene + " --out " + dir +
                           "/run --threads 1 --set protocol.measure_duration=0 > " + dir + "/log.txt 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string log = read_text(dir + "/log.txt");
@@ -290,7 +291,7 @@ std::vector<std::map<std::string, std::string>> read_csv(const std::string& path
 TEST(TradeoffRun, TinyStudyEndToEndAndResumed) {
   const std::string dir = testing::temp_dir("tradeoff-run");
   const std::string scene = tiny_scene(dir);
-  const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(CHUTELAB_BINARY) + " tradeoff " + scene + " --out " + dir +
+  const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(test_paths::binary) + " tradeoff " + scene + " --out " + dir +
                           "/study --axes k_n,n_c,t_avg --k-n 5.6e3,2.8e3 --n-c 25,12 --t-avg 1,0.5 --prepare 2 --relax 0.5 --jobs 2";
   ASSERT_EQ(std::system((cmd + " > " + dir + "/log.txt 2>&1").c_str()), 0);
   const auto rows = read_csv(dir + "/study/tradeoff.csv");
