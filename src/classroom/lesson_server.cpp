@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "classroom/page_assets.hpp"
+#include "classroom/panel_lesson.hpp"
 
 namespace chute {
 
@@ -94,6 +95,24 @@ bool same_secret(const std::string& a, const std::string& b) {
   return d == 0;
 }
 
+// The request's ?panel=K: 0 when absent, -1 (with the reply sent) when it names no panel.
+int panel_of(const httplib::Request& req, httplib::Response& res, std::size_t panels) {
+  if (!req.has_param("panel")) return 0;
+  const std::string k = req.get_param_value("panel");
+  char* end = nullptr;
+  const long v = k.empty() ? 0 : std::strtol(k.c_str(), &end, 10);
+  const std::string allowed = "; this lesson has panels 1 to " + std::to_string(panels);
+  if (k.empty() || *end != '\0') {
+    reply_error(res, 400, "panel '" + k + "' is not a panel number" + allowed);
+    return -1;
+  }
+  if (v < 1 || v > long(panels)) {
+    reply_error(res, 404, "no panel " + k + allowed);
+    return -1;
+  }
+  return int(v);
+}
+
 std::string host_of(const std::string& host_header) {
   if (!host_header.empty() && host_header.front() == '[') return host_header.substr(0, host_header.find(']') + 1);
   return host_header.substr(0, host_header.find(':'));
@@ -119,6 +138,7 @@ std::string make_token() {
 
 struct LessonServer::Impl {
   const LiveView& view;
+  std::vector<const LiveView*> pictures;
   CommandInbox& inbox;
   ServeOptions opt;
   httplib::Server http;
@@ -128,7 +148,8 @@ struct LessonServer::Impl {
   std::map<std::string, Bucket> per_client;
   Bucket commands;
 
-  Impl(const LiveView& v, CommandInbox& in, ServeOptions o) : view(v), inbox(in), opt(std::move(o)) {}
+  Impl(const LiveView& v, std::vector<const LiveView*> p, CommandInbox& in, ServeOptions o)
+      : view(v), pictures(std::move(p)), inbox(in), opt(std::move(o)) {}
 
   bool admit(const httplib::Request& req, httplib::Response& res);
   void routes();
@@ -167,6 +188,11 @@ void LessonServer::Impl::command(const httplib::Request& req, httplib::Response&
   const auto cmd = parse_live_command(line, &err);
   if (!cmd) return reply_error(res, 400, err);
   if (cmd->kind == LiveCommand::Quit) return reply_error(res, 403, "'quit' is for the terminal that started the server");
+  const int panel = panel_of(req, res, pictures.size());
+  if (panel < 0) return;
+  if (panel > 0 && !panel_may_take(line))
+    return reply_error(res, 400, "'" + line + "' is for every panel at once (the panels keep one clock); send it without panel");
+  if (panel > 0 && pictures.size() > 1) line = "panel " + std::to_string(panel) + " " + line;
   {
     std::lock_guard<std::mutex> lock(limits_m);
     if (!commands.take(opt.commands_per_s, opt.command_burst, steady::now()))
@@ -193,8 +219,10 @@ void LessonServer::Impl::routes() {
     }
     res.set_content(f->json, "application/json");
   });
-  http.Get("/api/frame.png", [this](const httplib::Request&, httplib::Response& res) {
-    const auto f = view.latest();
+  http.Get("/api/frame.png", [this](const httplib::Request& req, httplib::Response& res) {
+    const int panel = panel_of(req, res, pictures.size());
+    if (panel < 0) return;
+    const auto f = pictures[std::size_t(std::max(1, panel) - 1)]->latest();
     if (!f || f->png.empty()) return reply_error(res, 404, "no picture (no frame yet, or no off-screen OpenGL here)");
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Frame-Version", std::to_string(f->version));
@@ -202,8 +230,8 @@ void LessonServer::Impl::routes() {
   });
   http.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) { command(req, res); });
   // The page's own files, from memory; anything else is 404 (a path never reaches the disk).
-  http.Get(R"(/[A-Za-z0-9_.\-]*)", [](const httplib::Request& req, httplib::Response& res) {
-    const PageAsset* a = find_page_asset(req.path);
+  http.Get(R"(/[A-Za-z0-9_.\-]*)", [this](const httplib::Request& req, httplib::Response& res) {
+    const PageAsset* a = find_page_asset(req.path == "/" ? opt.page : req.path);
     if (!a) return reply_error(res, 404, "no page '" + req.path + "' here; open /");
     res.set_header("Cache-Control", "no-cache");
     res.set_content(std::string(a->body), a->mime);
@@ -215,9 +243,11 @@ void LessonServer::Impl::routes() {
   });
 }
 
-LessonServer::LessonServer(const LiveView& view, CommandInbox& inbox, ServeOptions opt)
-    : impl_(std::make_unique<Impl>(view, inbox, std::move(opt))) {
+LessonServer::LessonServer(const LiveView& state, std::vector<const LiveView*> pictures, CommandInbox& inbox,
+                           ServeOptions opt)
+    : impl_(std::make_unique<Impl>(state, std::move(pictures), inbox, std::move(opt))) {
   Impl& m = *impl_;
+  if (m.pictures.empty()) throw std::invalid_argument("a lesson server needs at least one picture view");
   if (!is_loopback(m.opt.bind) && m.opt.token.empty())
     throw std::invalid_argument("binding to " + m.opt.bind + " (not the loopback) needs a token");
   const int threads = m.opt.threads;

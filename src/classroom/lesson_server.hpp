@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "classroom/live_session.hpp"
 #include "classroom/live_commands.hpp"
@@ -30,15 +31,21 @@ struct ServeOptions {
   double command_burst = 20;
   int threads = 4;                 // worker threads
   std::size_t queue = 64;          // accepted connections waiting for a worker
+  std::string page = "/";          // the page asset served at / (serve --panels: /panels.html)
 };
 
 bool is_loopback(const std::string& bind);
 // 32 hex digits from the system's random source.
 std::string make_token();
 
+// The API: GET /api/state (the state view's JSON), GET /api/frame.png?panel=K (panel K's
+// picture, K = 1 … pictures.size(), default 1), POST /api/command?panel=K (one command line;
+// without panel, every panel). With several panels a command for one panel reaches the inbox
+// as "panel K COMMAND" (panel_lesson.hpp); a panel that does not exist is a 404, a panel that
+// is not a number a 400, and pause, resume, quit and help for one panel a 400.
 class LessonServer {
  public:
-  LessonServer(const LiveView& view, CommandInbox& inbox, ServeOptions opt);
+  LessonServer(const LiveView& state, std::vector<const LiveView*> pictures, CommandInbox& inbox, ServeOptions opt);
   ~LessonServer();
   LessonServer(const LessonServer&) = delete;
   LessonServer& operator=(const LessonServer&) = delete;

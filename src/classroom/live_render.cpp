@@ -13,16 +13,16 @@
 
 namespace chute {
 
-FrameRenderer live_frame_renderer() {
+FrameRenderer live_frame_renderer(int width, int height) {
   struct Renderers {
     std::map<std::string, std::unique_ptr<GrainRenderer>> by_color;
     std::map<std::string, double> theta;  // slope each camera was tilted for
   };
   auto rs = std::make_shared<Renderers>();
-  const auto options = [](const std::string& color) {
+  const auto options = [width, height](const std::string& color) {
     RenderOptions o;
-    o.width = 1280;
-    o.height = 960;
+    o.width = width;
+    o.height = height;
     o.color = parse_color_by(color);
     return o;
   };

@@ -33,8 +33,14 @@ nlohmann::json averages_json(const LayerAverages& a) {
           {"zeta", num(a.zeta)}, {"phi", num(a.phi)}, {"H", num(a.H)}};
 }
 
-// Lines of commands.log: "t=12.500000 step=1234 set mu 0.8".
-std::vector<std::pair<double, std::string>> read_replay(const std::string& path) {
+double kinetic_energy_per_grain(const Grains& g) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) n += g.fixed[i] ? 0 : 1;
+  return n ? kinetic_energy(g) / double(n) : 0.0;
+}
+}  // namespace
+
+std::vector<std::pair<double, std::string>> read_command_log(const std::string& path) {
   std::vector<std::pair<double, std::string>> script;
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cannot read the replay file '" + path + "'");
@@ -51,23 +57,35 @@ std::vector<std::pair<double, std::string>> read_replay(const std::string& path)
   return script;
 }
 
-double kinetic_energy_per_grain(const Grains& g) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) n += g.fixed[i] ? 0 : 1;
-  return n ? kinetic_energy(g) / double(n) : 0.0;
+void read_ready_lines(bool idle, bool* open, std::string* pending, const std::function<void(const std::string&)>& line) {
+  pollfd pfd{0, POLLIN, 0};
+  while (*open && ::poll(&pfd, 1, idle ? 100 : 0) > 0) {
+    char buf[512];
+    const ssize_t r = ::read(0, buf, sizeof buf);
+    if (r <= 0) {
+      *open = false;
+      break;
+    }
+    pending->append(buf, static_cast<std::size_t>(r));
+    std::size_t nl;
+    while ((nl = pending->find('\n')) != std::string::npos) {
+      const std::string one = pending->substr(0, nl);
+      pending->erase(0, nl + 1);
+      line(one);
+    }
+  }
 }
-}  // namespace
 
 LiveSession::LiveSession(Engine& e, LiveOptions opt, FrameRenderer render, LayerEstimator est,
                          ParadoxOptions paradox, EngineReset reset)
     : e_(&e), opt_(std::move(opt)), render_(std::move(render)), est_(std::move(est)),
       reset_(std::move(reset)), lesson_(est_, paradox, 1500), rolling_(est_, opt_.window),
       chart_(est_, opt_.chart_frames) {
-  if (!opt_.replay.empty()) script_ = read_replay(opt_.replay);
+  if (!opt_.replay.empty()) script_ = read_command_log(opt_.replay);
 }
 
 void LiveSession::echo(const std::string& msg) const {
-  std::printf("[t = %.2f] %s\n", e_->time(), msg.c_str());
+  std::printf("[t = %.2f] %s%s%s\n", e_->time(), opt_.name.c_str(), opt_.name.empty() ? "" : ": ", msg.c_str());
   std::fflush(stdout);
 }
 
@@ -196,29 +214,34 @@ void LiveSession::frame() {
   auto f = std::make_shared<LiveFrame>();
   f->version = ++version_;
   if (render_) f->png = render_(s, opt_.color);
-  f->json = state_json(s, now).dump() + "\n";
+  state_ = state_json(s, now);
+  f->json = state_.dump() + "\n";
   if (!f->png.empty()) write_text_atomic(opt_.dir + "/live.png", f->png);  // viewers never see half a file
   write_text_atomic(opt_.dir + "/live.json", f->json);
   if (opt_.static_page) write_static_page(s, now, mean_);
   view_.publish(std::move(f));
 }
 
-void LiveSession::read_stdin(bool* open, std::string* pending) {
-  pollfd pfd{0, POLLIN, 0};
-  while (*open && ::poll(&pfd, 1, paused_ ? 100 : 0) > 0) {
-    char buf[512];
-    const ssize_t r = ::read(0, buf, sizeof buf);
-    if (r <= 0) {
-      *open = false;
-      break;
-    }
-    pending->append(buf, static_cast<std::size_t>(r));
-    std::size_t nl;
-    while ((nl = pending->find('\n')) != std::string::npos) {
-      apply(pending->substr(0, nl), "stdin");
-      pending->erase(0, nl + 1);
-    }
-  }
+void LiveSession::start() {
+  if (opt_.read_stdin) echo("live: " + live_help());  // a panel lesson says it once for all
+  lesson_.change(e_->time(), e_->model().mu, e_->theta_deg(), e_->model().e_n);
+  frame();
+}
+
+void LiveSession::advance_to(double t) {
+  if (paused_) return;
+  const auto steps = std::llround((t - e_->time()) / e_->model().dt);
+  if (steps <= 0) return;
+  const auto t0 = wall_clock::now();
+  e_->advance(steps);
+  run_steps_ += steps;
+  run_wall_s_ += std::chrono::duration<double>(wall_clock::now() - t0).count();
+}
+
+void LiveSession::finish() {
+  frame();
+  std::printf("live%s%s: %lld steps in %.1f s of running (%.0f steps/s, pictures included)\n", opt_.name.empty() ? "" : " ",
+              opt_.name.c_str(), static_cast<long long>(run_steps_), run_wall_s_, step_rate());
 }
 
 int LiveSession::run() {
@@ -226,9 +249,7 @@ int LiveSession::run() {
   const auto frame_steps = std::max<std::int64_t>(2, std::llround(opt_.frame_interval / dt));
   const auto chunk = std::max<std::int64_t>(1, std::min<std::int64_t>(frame_steps - 1, 200));
   const double t_end = opt_.duration > 0 ? e_->time() + opt_.duration : INFINITY;
-  echo("live: " + live_help());
-  lesson_.change(e_->time(), e_->model().mu, e_->theta_deg(), e_->model().e_n);
-  frame();
+  start();
   std::string pending;
   bool stdin_open = opt_.read_stdin;
   std::int64_t since_frame = 0;
@@ -236,7 +257,7 @@ int LiveSession::run() {
     while (script_pos_ < script_.size() && script_[script_pos_].first <= e_->time() + 0.5 * dt)
       apply(script_[script_pos_++].second, "replay");
     while (auto item = inbox_.pop()) apply(item->line, item->source);
-    if (stdin_open) read_stdin(&stdin_open, &pending);
+    if (stdin_open) read_ready_lines(paused_, &stdin_open, &pending, [this](const std::string& l) { apply(l, "stdin"); });
     if (quit_) break;
     if (paused_) {
       if (!stdin_open) inbox_.wait_for(std::chrono::milliseconds(100));
@@ -253,9 +274,7 @@ int LiveSession::run() {
     run_wall_s_ += std::chrono::duration<double>(wall_clock::now() - t0).count();
   }
   if (!pending.empty()) apply(pending, "stdin");
-  frame();
-  std::printf("live: %lld steps in %.1f s of running (%.0f steps/s, pictures included)\n",
-              static_cast<long long>(run_steps_), run_wall_s_, step_rate());
+  finish();
   return 0;
 }
 

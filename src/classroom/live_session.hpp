@@ -55,7 +55,15 @@ struct LiveOptions {
   std::string replay;           // a commands.log to replay instead of (or before) stdin
   bool read_stdin = true;
   bool static_page = true;      // write live.html (the page that needs no server)
+  std::string name;             // said before each echoed line ("panel 2 (mu = 0.5)"), "" = none
 };
+
+// Lines of a commands.log ("t=12.500000 step=1234 set mu 0.8"): (time, command) in order.
+std::vector<std::pair<double, std::string>> read_command_log(const std::string& path);
+
+// Reads what standard input has ready without blocking (waiting up to 100 ms when `idle`),
+// handing each complete line to `line`; *open turns false at end of input.
+void read_ready_lines(bool idle, bool* open, std::string* pending, const std::function<void(const std::string&)>& line);
 
 class LiveSession {
  public:
@@ -73,10 +81,16 @@ class LiveSession {
   // Steps per wall second over the session's running (unpaused) time, frames included.
   double step_rate() const;
 
+  // The parts of run(), for a lesson that steps several sessions together (PanelLesson).
+  void start();               // says the commands, marks the first visit, draws the first frame
+  void advance_to(double t);  // steps until the clock is within half a step of t
+  void frame();               // one recorded step: averages, charts, picture, state
+  void finish();              // the last frame and the step-rate line
+  bool paused() const { return paused_; }
+  bool quit_requested() const { return quit_; }
+  const nlohmann::json& state() const { return state_; }  // the last frame's state
  private:
-  void frame();
   void execute(const LiveCommand& c);
-  void read_stdin(bool* open, std::string* pending);
   nlohmann::json state_json(const Snapshot& s, const LayerAverages& now) const;
   void write_static_page(const Snapshot& s, const LayerAverages& now, const LayerAverages& mean) const;
   void echo(const std::string& msg) const;
@@ -94,6 +108,7 @@ class LiveSession {
   std::deque<LayerAverages> window_;   // the last `window` frames' own values (live.json history)
   CommandInbox inbox_;
   LiveView view_;
+  nlohmann::json state_;
   std::uint64_t version_ = 0;
   bool paused_ = false, quit_ = false;
   int snapshots_ = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "classroom/live_session.hpp"
+#include "classroom/panel_lesson.hpp"
 
 namespace chute {
 
@@ -25,6 +26,12 @@ struct LiveArgs {
 // exit code (failures while running mapped by report_failure).
 int run_lesson(const LiveArgs& a, const std::function<int(LiveSession&)>& drive);
 
-FrameRenderer live_frame_renderer();  // render/ supplies it (live_render.cpp)
+// `serve --panels`: one Run per μ (the scene with contact.mu set), folders DIR/mu_<μ> inside the
+// lesson's folder DIR (--out, default runs/serve-<scene>-panels), each settled like run_lesson's,
+// the threads shared out between the panels; then drive(lesson).
+int run_panel_lesson(const LiveArgs& a, const std::vector<double>& mu, const std::function<int(PanelLesson&)>& drive);
+
+// Pictures of width x height pixels; render/ supplies it (live_render.cpp).
+FrameRenderer live_frame_renderer(int width, int height);
 
 }  // namespace chute

@@ -4,7 +4,11 @@ protocol (python3-websocket; no browser download, no driver): moves the μ slide
 the server's μ to change and the picture to refresh, presses pause and checks that the
 simulated time stops, and takes a screenshot whose picture and chart areas it checks.
 
-usage: drive_page.py URL SCREENSHOT.png   (exit 0: every check passed; 1: a check failed)
+With --panels N it drives the page of `chutelab serve --panels` instead: waits for N pictures,
+moves the μ slider for panel 2 only and checks that only panel 2's μ changed and its picture
+refreshed, pauses every panel, and checks that the screenshot shows N pictures.
+
+usage: drive_page.py URL SCREENSHOT.png [--panels N]   (exit 0: every check passed; 1: a check failed)
 """
 import base64
 import json
@@ -127,8 +131,77 @@ def region_stats(rows, rect, scale):
     return len(colours), dark / max(1, total)
 
 
+def pause_and_check_clock(page, state):
+    """Pause (the lesson's button): the simulated time stops."""
+    page.js("document.getElementById('pause').click(), true")
+    page.wait("fetch('/api/state' + location.search).then(r => r.json()).then(s => s.paused)", "the flow to pause")
+    t1 = state()["t"]
+    time.sleep(2.0)
+    t2 = state()["t"]
+    if t1 != t2:
+        fail(f"time went on while paused: {t1} -> {t2}")
+    if page.js("document.getElementById('pause').textContent") != "resume":
+        fail("the pause button did not turn into resume")
+    print(f"pause: t stays at {t2:.3f}", flush=True)
+    page.wait("document.getElementById('status').textContent.includes('paused')", "the page to say paused")
+
+
+def screenshot(page, shot):
+    """The whole page (below the window too), in document coordinates."""
+    size = page.call("Page.getLayoutMetrics")["cssContentSize"]
+    clip = {"x": 0, "y": 0, "width": size["width"], "height": size["height"], "scale": 1}
+    png = page.call("Page.captureScreenshot", format="png", captureBeyondViewport=True, clip=clip)["data"]
+    open(shot, "wb").write(base64.b64decode(png))
+    _, _, rows = read_png(shot)
+    return rows, page.js("window.devicePixelRatio")
+
+
+def rects_of(page, ids):
+    return page.js("Object.fromEntries(" + json.dumps(ids) + ".map(id => {"
+                   " const r = document.getElementById(id).getBoundingClientRect();"
+                   " return [id, {x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height}]; }))")
+
+
+def drive_panels(page, state, shot, n):
+    page.wait(f"[...Array({n}).keys()].every(k => document.getElementById('frame-' + (k + 1)) &&"
+              f" +document.getElementById('frame-' + (k + 1)).dataset.version >= 1)", f"{n} pictures")
+    s0 = state()
+    if len(s0["panels"]) != n:
+        fail(f"the state lists {len(s0['panels'])} panels, not {n}")
+    mus = [p["mu"] for p in s0["panels"]]
+    print(f"page loaded: t = {s0['t']:.2f}, {n} panels at mu = {mus}", flush=True)
+    # Panel 2 alone: choose it, move the slider as a hand would.
+    v2 = int(s0["panels"][1]["version"])
+    page.js("(() => { const t = document.getElementById('target'); t.value = '2'; t.dispatchEvent(new Event('change'));"
+            " const s = document.getElementById('mu'); s.value = '0.8';"
+            " s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change')); return true; })()")
+    page.wait("fetch('/api/state' + location.search).then(r => r.json()).then(s => Math.abs(s.panels[1].mu - 0.8) < 1e-9)",
+              "panel 2's mu to become 0.8")
+    s1 = state()
+    if [p["mu"] for i, p in enumerate(s1["panels"]) if i != 1] != [m for i, m in enumerate(mus) if i != 1]:
+        fail(f"other panels' mu changed: {mus} -> {[p['mu'] for p in s1['panels']]}")
+    page.wait(f"+document.getElementById('frame-2').dataset.version > {v2}", "a new picture in panel 2")
+    ts = [p["t"] for p in s1["panels"]]
+    if max(ts) - min(ts) > 0.05:
+        fail(f"the panels' clocks differ: {ts}")
+    print(f"slider: panel 2's mu is 0.8, the others kept {mus[0]}…; clocks {ts}", flush=True)
+    pause_and_check_clock(page, state)
+    rows, scale = screenshot(page, shot)
+    ids = [f"frame-{k + 1}" for k in range(n)] + [f"chart-vx-{k + 1}" for k in range(n)]
+    rects = rects_of(page, ids)
+    for k in range(n):
+        colours, dark = region_stats(rows, rects[f"frame-{k + 1}"], scale)
+        if colours < 200 or dark < 0.05:
+            fail(f"picture {k + 1} of the screenshot looks empty ({colours} colours, {dark:.1%} not white)")
+        _, ink = region_stats(rows, rects[f"chart-vx-{k + 1}"], scale)
+        if ink < 0.01:
+            fail(f"panel {k + 1}'s chart looks empty ({ink:.2%} ink)")
+        print(f"screenshot: picture {k + 1} has {colours} colours, {dark:.0%} not white; its chart {ink:.1%} ink", flush=True)
+
+
 def main():
     url, shot = sys.argv[1], sys.argv[2]
+    panels = int(sys.argv[4]) if len(sys.argv) > 4 and sys.argv[3] == "--panels" else 0
     base = url.split("?")[0].rstrip("/")
     profile = tempfile.mkdtemp(prefix="chutelab-chromium-")
     proc, ws = start_chromium(profile)
@@ -136,9 +209,14 @@ def main():
         page = Page(ws)
         page.call("Page.enable")
         page.call("Page.navigate", url=url)
+        state = lambda: page.js("fetch('/api/state' + location.search).then(r => r.json())")
+        if panels:
+            drive_panels(page, state, shot, panels)
+            page.js("document.getElementById('pause').click(), true")
+            print("PASS", flush=True)
+            return
         page.wait("document.getElementById('frame') && +document.getElementById('frame').dataset.version >= 1",
                   "the first picture")
-        state = lambda: page.js("fetch('/api/state' + location.search).then(r => r.json())")
         s0 = state()
         shown = page.js("document.getElementById('frame').dataset.version")
         print(f"page loaded: t = {s0['t']:.2f}, mu = {s0['mu']}, picture version {shown}", flush=True)
@@ -151,25 +229,10 @@ def main():
         page.wait(f"+document.getElementById('frame').dataset.version > {v_mu}", "a new picture after the change")
         print("slider: the server's mu is 0.8 and the picture refreshed", flush=True)
         # Pause: the simulated time stops (and so do the pictures).
-        page.js("document.getElementById('pause').click(), true")
-        page.wait("fetch('/api/state' + location.search).then(r => r.json()).then(s => s.paused)", "the flow to pause")
-        t1 = state()["t"]
-        time.sleep(2.0)
-        t2 = state()["t"]
-        if t1 != t2:
-            fail(f"time went on while paused: {t1} -> {t2}")
-        if page.js("document.getElementById('pause').textContent") != "resume":
-            fail("the pause button did not turn into resume")
-        print(f"pause: t stays at {t2:.3f}", flush=True)
+        pause_and_check_clock(page, state)
         # Screenshot, and what it must show: the picture and four drawn time charts.
-        page.wait("document.getElementById('status').textContent.includes('paused')", "the page to say paused")
-        png = page.call("Page.captureScreenshot", format="png", captureBeyondViewport=False)["data"]
-        open(shot, "wb").write(base64.b64decode(png))
-        scale = page.js("window.devicePixelRatio")
-        _, _, rows = read_png(shot)
-        rects = page.js("Object.fromEntries(['frame','chart-vx','chart-T','chart-chi','chart-Zc'].map(id => {"
-                        " const r = document.getElementById(id).getBoundingClientRect();"
-                        " return [id, {x: r.x, y: r.y, width: r.width, height: r.height}]; }))")
+        rows, scale = screenshot(page, shot)
+        rects = rects_of(page, ['frame', 'chart-vx', 'chart-T', 'chart-chi', 'chart-Zc'])
         n, dark = region_stats(rows, rects["frame"], scale)
         if n < 200 or dark < 0.05:
             fail(f"the picture area of the screenshot looks empty ({n} colours, {dark:.1%} not white)")

@@ -26,7 +26,7 @@ struct Fixture {
     f->json = "{\"version\":7,\"mu\":0.5}\n";
     f->png = std::string("\x89PNG\r\n\x1a\n", 8) + "picture";
     view.publish(f);
-    server = std::make_unique<LessonServer>(view, inbox, o);
+    server = std::make_unique<LessonServer>(view, std::vector<const LiveView*>{&view}, inbox, o);
     server->start();
   }
   httplib::Client client() const { return httplib::Client("127.0.0.1", server->port()); }
@@ -180,11 +180,11 @@ TEST(LessonServer, LoopbackRefusesOtherHostsAndOtherAddressesNeedAToken) {
   CommandInbox in;
   ServeOptions o;
   o.bind = "0.0.0.0";
-  EXPECT_THROW(LessonServer(v, in, o), std::invalid_argument);
+  EXPECT_THROW(LessonServer(v, {&v}, in, o), std::invalid_argument);
   // A port in use is an error naming it.
   ServeOptions same;
   same.port = f.server->port();
-  LessonServer second(v, in, same);
+  LessonServer second(v, {&v}, in, same);
   try {
     second.start();
     FAIL() << "a second server on the same port started";

@@ -7,39 +7,16 @@
 #include <fstream>
 #include <sstream>
 
-#include "run/configure.hpp"
 #include "classroom/live_session.hpp"
-#include "run/observers.hpp"
 #include "measure/layer_averages.hpp"
 #include "measure/profile_observer.hpp"
-#include "measure_runs.hpp"
+#include "live_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace chute;
 using namespace chute::testing;
 
 namespace {
-struct SteadyFlow {
-  Scene scene;
-  ChuteConfig cfg;
-  std::unique_ptr<Engine> engine;
-  ProfileOptions po;
-};
-
-// The shared steady flow at θ = 28°, continued from its final state.
-SteadyFlow steady_flow() {
-  SteadyFlow f;
-  const std::string run = steady_flow_run();
-  if (run.empty()) return f;
-  f.scene = Scene::from_file(run + "/scene.toml", {"initial_state=\"" + run + "/final_state.h5\""});
-  f.cfg = chute_config(f.scene);
-  InitialState init = prepare_initial_state(f.scene, f.cfg, 1, [](const std::string&) {});
-  f.engine = make_engine(init, f.cfg, 1);
-  f.engine->set_theta(28.0);
-  f.po = profile_options(f.scene, f.cfg, 1);
-  return f;
-}
-
 // Velocity variance of all flowing grains about their common mean: what live reported as ⟨T⟩
 // before, shear profile included.
 double whole_layer_variance(const Grains& g) {
