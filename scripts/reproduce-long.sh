@@ -23,32 +23,34 @@ SCENES=$ROOT/scenes
 BIN=$ROOT/bin/chutelab
 mkdir -p "$ROOT/bin" "$ROOT/logs"
 
+# Each entry: sweep file, folder, and optionally the sweep's --jobs (default 1). Lane A runs at
+# nice 10, lane B at nice 19: when the machine is busy, the figures come first.
 # lane A: the μ figures (H = 20: 2,530 flowing grains, ~1 s per τ at k0/100)
 LANE_A=(
-  "fig08-09_mu.toml fig08-10-mu"        # Figs. 8-9: one chain of 9 at 27.5°
-  "fig08-10_mu.toml fig08-10-mu"        # Fig. 10: adds the 24° and 26° chains (reuses 27.5°)
+  "fig08-09_mu.toml fig08-10-mu 2"      # Figs. 8-9: one chain of 9 at 27.5°, forking at 0.5 (2 jobs)
+  "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: adds the 24° and 26° chains (reuses 27.5°)
   "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
 # lane B: the validation of the stopping rule, then the profile figures, then Fig. 2
 LANE_B=(
-  "validation.toml validation"          # 6 adaptive runs + 300 τ continuations (H = 20)
+  "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
   "fig02_phase_diagram.toml fig02-phase-diagram"  # theta_stop(H) by bisection, 7 heights
   "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
   "fig03-07b_height.toml fig03-07b-height"        # H = 15 ... 50, fresh starts
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
 )
 
-run_lane() {  # name, then "file folder" entries
-  local name=$1
-  shift
+run_lane() {  # name, nice level, then "file folder [jobs]" entries
+  local name=$1 level=$2
+  shift 2
   exec 9>"$ROOT/lane-$name.lock"
   flock -n 9 || { echo "lane $name is running already"; return 0; }
   for entry in "$@"; do
     set -- $entry
-    local file=$1 out=$2
+    local file=$1 out=$2 jobs=${3:-1}
     [ -f "$SCENES/$file" ] || { echo "$(date -u +%FT%TZ) skip $file (not in this checkout)"; continue; }
     echo "$(date -u +%FT%TZ) start $file -> $ROOT/$out"
-    nice -n 19 "$BIN" sweep "$SCENES/$file" --out "$ROOT/$out" --jobs 1 --threads-per-run 1 --quiet
+    nice -n "$level" "$BIN" sweep "$SCENES/$file" --out "$ROOT/$out" --jobs "$jobs" --threads-per-run 1 --quiet
     local rc=$?
     echo "$(date -u +%FT%TZ) end $file: exit code $rc"
     [ $rc -eq 3 ] && { echo "interrupted: rerun scripts/reproduce-long.sh to continue"; return 3; }
@@ -92,6 +94,6 @@ esac
 [ -x "$BIN" ] || { echo "error: no $BIN: run $0 --install first" >&2; exit 2; }
 export -f run_lane
 export ROOT SCENES BIN
-setsid nohup bash -c "$(declare -p LANE_A); run_lane A \"\${LANE_A[@]}\"" >>"$ROOT/logs/lane-A.log" 2>&1 </dev/null &
-setsid nohup bash -c "$(declare -p LANE_B); run_lane B \"\${LANE_B[@]}\"" >>"$ROOT/logs/lane-B.log" 2>&1 </dev/null &
+setsid nohup bash -c "$(declare -p LANE_A); run_lane A 10 \"\${LANE_A[@]}\"" >>"$ROOT/logs/lane-A.log" 2>&1 </dev/null &
+setsid nohup bash -c "$(declare -p LANE_B); run_lane B 19 \"\${LANE_B[@]}\"" >>"$ROOT/logs/lane-B.log" 2>&1 </dev/null &
 echo "lanes started (logs: $ROOT/logs/lane-A.log, lane-B.log; sweeps under $ROOT)"

@@ -3,6 +3,7 @@
 // failed point ending its chain while the rest goes on, and mpirun giving the same table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -222,4 +223,45 @@ TEST(SweepChain, AFailedPointEndsItsChainAndTheOtherBranchGoesOn) {
   EXPECT_EQ(rows["pd"].at("status"), "not_run");
   EXPECT_NE(rows["pd"].at("error").find("its chain ended at pc (invalid)"), std::string::npos) << rows["pd"].at("error");
   EXPECT_FALSE(fs::exists(t.dir / "out" / "pd"));
+}
+
+// Outward from a start, the branch above depends on the start point alone: with two jobs it runs
+// beside the branch below once the start has ended (both branches' first points start before
+// either ends); with one job the order is the chain's (start, below, above).
+TEST(SweepChain, TheBranchAboveTheStartRunsBesideTheBranchBelow) {
+  Tmp t;
+  write(t.dir / "tiny.toml", kTinyScene);
+  const std::string vary =
+      "[[vary]]\nzip = { \"contact.mu\" = [0.3, 0.5, 0.7, 0.9], \"contact.e_n\" = [0.8, 0.88, 0.9, 0.95] }\n"
+      "labels = [\"a\", \"b\", \"c\", \"d\"]\nname = \"p\"\nchain = true\nstart = 0.88\n";
+  write(t.dir / "sweep.toml", chain_sweep(t.dir, vary));
+  const SweepSpec s = SweepSpec::from_file((t.dir / "sweep.toml").string());
+  ASSERT_EQ(s.chains.size(), 1u);
+  EXPECT_EQ(chain_names(s)[0], (std::vector<std::string>{"pb", "pa", "pc", "pd"}));
+  ASSERT_EQ(s.chain_forks.size(), 1u);
+  EXPECT_EQ(s.chain_forks[0], 2u);  // pc, the first point above the start
+  auto line_of = [](const std::string& log, const std::string& what) {
+    const auto at = log.find(what);
+    return at == std::string::npos ? std::string::npos : std::size_t(std::count(log.begin(), log.begin() + long(at), '\n'));
+  };
+  std::string log;
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --jobs 2 --threads-per-run 1 --out " +
+                   (t.dir / "two").string(), &log), 0) << log;
+  const std::size_t start_a = line_of(log, "start pa"), start_c = line_of(log, "start pc");
+  const std::size_t end_b = line_of(log, " pb: ok"), end_a = line_of(log, " pa: ok"), end_c = line_of(log, " pc: ok");
+  ASSERT_NE(end_a, std::string::npos) << log;
+  ASSERT_NE(end_c, std::string::npos) << log;
+  EXPECT_GT(start_a, end_b) << log;
+  EXPECT_GT(start_c, end_b) << log;
+  EXPECT_LT(std::max(start_a, start_c), std::min(end_a, end_c)) << log;
+  auto rows = table_by_point(t.dir / "two" / "table.csv");
+  EXPECT_EQ(rows["pc"].at("starts_from"), "pb");
+  EXPECT_EQ(rows["pd"].at("starts_from"), "pc");
+  // One job: the chain's own order, and the same final states as with two (same parents).
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --jobs 1 --threads-per-run 1 --out " +
+                   (t.dir / "one").string(), &log), 0) << log;
+  EXPECT_LT(line_of(log, " pa: ok"), line_of(log, "start pc")) << log;
+  for (const char* p : {"pa", "pb", "pc", "pd"})
+    EXPECT_EQ(read(t.dir / "one" / p / "final_state.h5").size(), read(t.dir / "two" / p / "final_state.h5").size()) << p;
+  EXPECT_EQ(summary_of(t.dir / "one" / "pd")["averages"], summary_of(t.dir / "two" / "pd")["averages"]);
 }

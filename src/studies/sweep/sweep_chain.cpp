@@ -35,17 +35,24 @@ ChainOrder chain_order(const std::vector<double>& values, long start) {
 
 void build_chains(SweepSpec& s) {
   s.chains.clear();
+  s.chain_forks.clear();
   long axis = -1;
   for (std::size_t a = 0; a < s.axes.size(); ++a)
     if (s.axes[a].chain) axis = long(a);
   if (axis < 0) {
     for (std::size_t i = 0; i < s.points.size(); ++i) s.chains.push_back({i});
+    s.chain_forks.assign(s.chains.size(), 0);
     return;
   }
   const SweepAxis& ax = s.axes[std::size_t(axis)];
   std::vector<double> vals;
   for (auto& v : ax.values) vals.push_back(std::stod(v.front()));
   const ChainOrder co = chain_order(vals, ax.chain_start);
+  // Outward from a start with values on both sides: the branch above begins after the start and
+  // the values below it (the first position whose parent is the start, other than position 1).
+  std::size_t fork = 0;
+  for (std::size_t k = 2; k < co.order.size(); ++k)
+    if (co.parent[k] == long(co.order[0])) fork = k;
   // Points that share every other axis' values form one chain; chains in order of their first point.
   std::map<std::vector<std::size_t>, std::vector<std::size_t>> by_rest;  // rest of the indices -> point per value
   std::vector<std::vector<std::size_t>> keys_in_order;
@@ -68,6 +75,7 @@ void build_chains(SweepSpec& s) {
       s.points[p].parent = co.parent[k] < 0 ? -1 : long(point_of_value[std::size_t(co.parent[k])]);
     }
     s.chains.push_back(std::move(chain));
+    s.chain_forks.push_back(fork);
   }
 }
 
@@ -117,7 +125,7 @@ std::vector<std::size_t> chains_with_work(const SweepSpec& s, const std::vector<
 ChainScheduler::ChainScheduler(const SweepSpec& s, const std::vector<PointPlan>& plans, ExecOptions o,
                                std::size_t capacity, std::vector<PointResult>& results, Callback on_start,
                                Callback on_done)
-    : s_(s), chains_(chains_of(s)), plans_(plans), capacity_(std::max<std::size_t>(1, capacity)), results_(results),
+    : s_(s), chains_(chains_of(s)), forks_(s.chain_forks), plans_(plans), capacity_(std::max<std::size_t>(1, capacity)), results_(results),
       on_start_(std::move(on_start)), on_done_(std::move(on_done)), pool_(s, std::move(o), capacity_) {}
 
 bool ChainScheduler::busy() const {
@@ -125,9 +133,20 @@ bool ChainScheduler::busy() const {
   return !stop_requested() && (!queued_.empty() || !active_.empty());
 }
 
+void ChainScheduler::add(std::size_t chain) { queued_.push_back({chain, 0, chains_[chain].size(), -1}); }
+
+void ChainScheduler::fork_if_due(Active& a) {
+  const std::size_t fork = a.chain < forks_.size() ? forks_[a.chain] : 0;
+  if (fork == 0 || a.pos != 1 || a.end <= fork) return;
+  queued_.push_front({a.chain, fork, a.end, -1});  // first in line: its parent has ended
+  a.end = fork;
+}
+
 long ChainScheduler::next_point(Active& a) {
   const auto& chain = chains_[a.chain];
-  for (; a.pos < chain.size(); ++a.pos) {
+  for (; a.pos < a.end; ++a.pos) {
+    fork_if_due(a);
+    if (a.pos >= a.end) break;
     const std::size_t p = chain[a.pos];
     const PointAction act = plans_[p].action;
     if (act == PointAction::Skip || act == PointAction::Invalid) continue;  // results known already
@@ -155,7 +174,7 @@ bool ChainScheduler::poll() {
   }
   if (stop_requested()) return any;
   while (active_.size() < capacity_ && !queued_.empty()) {
-    active_.push_back({queued_.front(), 0, -1});
+    active_.push_back(queued_.front());
     queued_.pop_front();
   }
   for (std::size_t k = 0; k < active_.size();) {
@@ -168,7 +187,7 @@ bool ChainScheduler::poll() {
     if (pos < 0) {  // this chain is done; a queued one takes its place
       active_.erase(active_.begin() + std::ptrdiff_t(k));
       if (!queued_.empty()) {
-        active_.push_back({queued_.front(), 0, -1});
+        active_.push_back(queued_.front());
         queued_.pop_front();
       }
       any = true;

@@ -6,7 +6,10 @@
 // axis is a set of chains of one point, run exactly as before.
 //
 // A chain is one unit of work: locally up to --jobs chains run at once (one point of each at a
-// time), under mpirun each rank runs whole chains. A point that fails (or is invalid, or is
+// time), under mpirun each rank runs whole chains. A chain run outward from a start value forks
+// once its start point has ended: the branch above the start depends on the start point alone,
+// so locally it runs beside the branch below (as a unit of its own, needing a free job); on an
+// MPI rank (one job) it runs after the branch below, on that rank's disk. A point that fails (or is invalid, or is
 // interrupted) ends its chain: the points warm-started from it, directly or not, are `not_run`
 // with the reason; the other chains go on.
 #include <cstddef>
@@ -50,7 +53,7 @@ class ChainScheduler {
   using Callback = std::function<void(std::size_t point)>;
   ChainScheduler(const SweepSpec& s, const std::vector<PointPlan>& plans, ExecOptions o, std::size_t capacity,
                  std::vector<PointResult>& results, Callback on_start, Callback on_done);
-  void add(std::size_t chain) { queued_.push_back(chain); }
+  void add(std::size_t chain);
   bool has_room() const { return active_.size() + queued_.size() < capacity_; }
   // Chains queued or running (after a stop: only the running ones count).
   bool busy() const;
@@ -59,19 +62,22 @@ class ChainScheduler {
   void terminate_all() { pool_.terminate_all(); }
 
  private:
+  // A run of positions [pos, end) of one chain; the whole chain until it forks.
   struct Active {
-    std::size_t chain, pos;  // pos: next position in the chain's order
-    long running = -1;       // the point running now
+    std::size_t chain, pos, end;  // pos: next position in the chain's order
+    long running = -1;            // the point running now
   };
+  void fork_if_due(Active& a);  // once the start point has ended: the branch above it queued
   long next_point(Active& a);  // -1: the chain is done
   const SweepSpec& s_;
   std::vector<std::vector<std::size_t>> chains_;  // s.chains, or one chain per point when it has none
+  std::vector<std::size_t> forks_;                // s.chain_forks, or none
   const std::vector<PointPlan>& plans_;
   std::size_t capacity_;
   std::vector<PointResult>& results_;
   Callback on_start_, on_done_;
   ProcessPool pool_;
-  std::deque<std::size_t> queued_;
+  std::deque<Active> queued_;
   std::vector<Active> active_;
 };
 

@@ -66,6 +66,9 @@ struct SweepSpec {
   std::vector<SweepPoint> points;
   std::vector<std::string> stage_names;           // the base scene's [[stage]] names (empty: protocol.*)
   std::vector<std::vector<std::size_t>> chains;   // point indices in run order (sweep_chain.hpp)
+  // Per chain, the position where its branch above the start begins (0: no such branch). That
+  // branch starts from the start point only, so locally it runs beside the branch below it.
+  std::vector<std::size_t> chain_forks;
 
   // Reads, validates and expands a sweep file. fidelity_preset (from --fidelity) replaces the
   // file's fidelity when not empty. Throws SceneError (key named, exit code 2).
