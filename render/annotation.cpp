@@ -118,16 +118,50 @@ void draw_arrow(RgbImage& dst, double x0, double y0, double x1, double y1, doubl
     }
 }
 
+namespace {
+// Where the two arrows and their labels go, from the anchor (x, y): shared by the drawing and
+// its extent, so the extent is the drawing's.
+struct ArrowLayout {
+  double L, w, fx, fy, ex, ey;  // arrow length, width; the flow arrow from (fx, fy) to (ex, ey)
+  double gx, gy, lx, ly;        // top-left corners of the "g" and "flow" labels
+  ArrowLayout(double theta_deg, double x, double y, int fs) {
+    const double th = theta_deg * M_PI / 180.0;
+    L = 3.8 * fs;
+    w = std::max(3.0, 0.24 * fs);
+    fx = x + 1.6 * fs;
+    fy = y + L + 0.6 * fs;
+    ex = fx + 1.4 * L * std::cos(th);
+    ey = fy + 1.4 * L * std::sin(th);
+    gx = x + 0.6 * fs;
+    gy = y + 0.3 * L;
+    lx = fx + 0.25 * L;
+    ly = fy - 1.3 * fs + 0.25 * L * std::sin(th);
+  }
+};
+}  // namespace
+
 void draw_gravity_and_flow(RgbImage& img, double theta_deg, double x, double y, int fs) {
-  const double th = theta_deg * M_PI / 180.0;
-  const double L = 3.8 * fs, w = std::max(3.0, 0.24 * fs);
+  const ArrowLayout a(theta_deg, x, y, fs);
   const Rgb ink{40, 40, 40};
-  draw_arrow(img, x, y, x, y + L, w, ink);
-  draw_text(img, "g", int(x + 0.6 * fs), int(y + 0.3 * L), fs, Anchor::TopLeft, ink);
-  const double fx = x + 1.6 * fs, fy = y + L + 0.6 * fs;
-  draw_arrow(img, fx, fy, fx + 1.4 * L * std::cos(th), fy + 1.4 * L * std::sin(th), w, kColourSticking);
-  draw_text(img, "flow", int(fx + 0.25 * L), int(fy - 1.3 * fs + 0.25 * L * std::sin(th)), fs, Anchor::TopLeft,
-            kColourSticking);
+  draw_arrow(img, x, y, x, y + a.L, a.w, ink);
+  draw_text(img, "g", int(a.gx), int(a.gy), fs, Anchor::TopLeft, ink);
+  draw_arrow(img, a.fx, a.fy, a.ex, a.ey, a.w, kColourSticking);
+  draw_text(img, "flow", int(a.lx), int(a.ly), fs, Anchor::TopLeft, kColourSticking);
+}
+
+std::array<double, 4> gravity_and_flow_extent(double theta_deg, int fs) {
+  const ArrowLayout a(theta_deg, 0.0, 0.0, fs);
+  const double head = 1.6 * a.w;  // half the arrow head's width
+  const auto [gw, gh] = text_size("g", fs);
+  const auto [lw, lh] = text_size("flow", fs);
+  std::array<double, 4> e{-head, 0.0, head, a.L};
+  const auto grow = [&](double x0, double y0, double x1, double y1) {
+    e = {std::min(e[0], x0), std::min(e[1], y0), std::max(e[2], x1), std::max(e[3], y1)};
+  };
+  grow(std::min(a.fx, a.ex) - head, std::min(a.fy, a.ey) - head, std::max(a.fx, a.ex) + head, std::max(a.fy, a.ey) + head);
+  grow(a.gx, a.gy, a.gx + gw, a.gy + gh);
+  grow(a.lx, a.ly, a.lx + lw, a.ly + lh);
+  return e;
 }
 
 }  // namespace chute

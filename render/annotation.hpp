@@ -2,6 +2,7 @@
 // Drawing on a finished picture: text (through VTK's FreeType text renderer, in the Unicode
 // font of style.hpp), shaded discs for legends, arrows, blank canvases and pasting. Used to
 // put one title, one legend and one clock on a figure made of several panels.
+#include <array>
 #include <string>
 
 #include "image.hpp"
@@ -30,5 +31,7 @@ void draw_arrow(RgbImage& dst, double x0, double y0, double x1, double y1, doubl
 // base, down the slope at theta_deg, labelled flow, from (x, y) on; size_px sets the label
 // size and the arrows' length (about four labels).
 void draw_gravity_and_flow(RgbImage& dst, double theta_deg, double x, double y, int size_px);
+// The pixels those arrows and labels cover, {x0, y0, x1, y1} from the anchor (x, y).
+std::array<double, 4> gravity_and_flow_extent(double theta_deg, int size_px);
 
 }  // namespace chute

@@ -1,6 +1,7 @@
 #include "grain_renderer.hpp"
 
 #include <algorithm>
+#include <vector>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -142,6 +143,11 @@ struct GrainRenderer::Impl {
   double camera_theta = 0.0; // slope the camera was tilted for
   int coordination_levels = 0;  // top of the coordination bar now
   std::array<double, 3> shares{0, 0, 0};
+  using PixelBox = std::array<double, 4>;  // x0, y0, x1, y1 in pixels, y down
+  PixelBox grains_px{0, 0, 0, 0};  // the framed box as the camera shows it
+  PixelBox arrows_px{0, 0, 0, 0};  // the arrows of gravity and flow (all 0: none)
+  double arrows_x = 0, arrows_y = 0;
+  int arrows_size = 0;
 
   int title_px() const { return std::max(14, int(std::lround(0.042 * opt.height))); }
   int legend_px() const { return std::max(12, int(std::lround(0.034 * opt.height))); }
@@ -256,7 +262,7 @@ struct GrainRenderer::Impl {
   }
 
   // Fits the parallel-projection camera to the grains' bounds inside the layout.
-  void fit_camera(const double b[6], double theta_deg) {
+  void fit_camera(const double b[6], double theta_deg, double reserve_left_px = 0) {
     vtkCamera* cam = ren->GetActiveCamera();
     cam->ParallelProjectionOn();
     const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
@@ -288,7 +294,8 @@ struct GrainRenderer::Impl {
       const double u = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
       rmin = std::min(rmin, r), rmax = std::max(rmax, r), umin = std::min(umin, u), umax = std::max(umax, u);
     }
-    const Layout L = opt.annotate ? Layout{} : Layout{0.02, 0.98, 0.02, 0.98};
+    Layout L = opt.annotate ? Layout{} : Layout{0.02, 0.98, 0.02, 0.98};
+    L.left = std::max(L.left, reserve_left_px / opt.width);
     const double aspect = double(opt.width) / opt.height;
     // World height of the window so that the box fits the layout's rectangle both ways.
     view_height = std::max((umax - umin) / (L.top - L.bottom), (rmax - rmin) / ((L.right - L.left) * aspect));
@@ -310,6 +317,62 @@ struct GrainRenderer::Impl {
     ren->ResetCameraClippingRange(b[0] - 1, b[1] + 1, b[2] - 1, b[3] + 1, b[4] - 1, b[5] + 1);
     camera_set = true;
     camera_theta = theta_deg;
+    const double px = opt.height / view_height;  // pixels per world unit
+    grains_px = {0.5 * opt.width + (rmin - sr) * px, 0.5 * opt.height - (umax - su) * px,
+                 0.5 * opt.width + (rmax - sr) * px, 0.5 * opt.height - (umin - su) * px};
+    if (!place_arrows() && reserve_left_px == 0) {
+      // No room beside the grains (a tiny box fills the view): the grains give up a strip.
+      const int fs = std::max(10, int(std::lround(0.8 * arrow_label_px())));
+      const auto e = gravity_and_flow_extent(opt.tilt ? theta_deg : 0.0, fs);
+      fit_camera(b, theta_deg, e[2] - e[0] + 3 * margin_px());
+    }
+  }
+
+  int arrow_label_px() const { return opt.arrows_px > 0 ? opt.arrows_px : legend_px(); }
+  double margin_px() const { return 2.0 + 0.01 * opt.height; }
+
+  // What the arrows must not cover: the grains, the title line, the legend or colour bar.
+  std::vector<PixelBox> taken() const {
+    const double W = opt.width, H = opt.height, m = margin_px();
+    std::vector<PixelBox> t{{grains_px[0] - m, grains_px[1] - m, grains_px[2] + m, grains_px[3] + m}};
+    if (!opt.annotate) return t;
+    t.push_back({0, 0, W, 0.025 * H + 1.4 * title_px() + m});
+    if (opt.legend)
+      t.push_back(legend_is_box ? PixelBox{0.755 * W - m, 0.30 * H - m, W, 0.50 * H + m}
+                                : PixelBox{0.84 * W - m, 0.16 * H - m, W, 0.88 * H + m});
+    return t;
+  }
+
+  // The arrows where they cover nothing in taken(), as near as can be to the left of the picture
+  // at 60 % of its height; smaller when they do not fit. False when nowhere is free.
+  bool place_arrows() {
+    arrows_px = {0, 0, 0, 0};
+    arrows_size = 0;
+    if (opt.arrows_px < 0) return true;
+    const std::vector<PixelBox> busy = taken();
+    const double W = opt.width, H = opt.height, m = margin_px(), step = std::max(2.0, H / 120);
+    for (double scale : {1.0, 0.8, 0.65}) {
+      const int fs = std::max(10, int(std::lround(scale * arrow_label_px())));
+      const auto e = gravity_and_flow_extent(opt.tilt ? camera_theta : 0.0, fs);
+      const double w = e[2] - e[0], h = e[3] - e[1];
+      double best = HUGE_VAL;
+      for (double y0 = m; y0 + h <= H - m; y0 += step)
+        for (double x0 = m; x0 + w <= W - m; x0 += step) {
+          const PixelBox r{x0, y0, x0 + w, y0 + h};
+          bool free = true;
+          for (const PixelBox& t : busy) free = free && (r[2] <= t[0] || r[0] >= t[2] || r[3] <= t[1] || r[1] >= t[3]);
+          const double d = std::hypot(x0 - m, (y0 + 0.5 * h - 0.6 * H) / 2);
+          if (free && d < best) {
+            best = d;
+            arrows_px = r;
+            arrows_x = x0 - e[0];
+            arrows_y = y0 - e[1];
+            arrows_size = fs;
+          }
+        }
+      if (arrows_size > 0) return true;
+    }
+    return false;
   }
 
   // Colours per grain, and the flowing grains' shares of the sliding states.
@@ -446,8 +509,8 @@ struct GrainRenderer::Impl {
     const auto td = clock_type::now();
     win->Render();
     RgbImage img = read_window(win);
-    if (opt.annotate)
-      draw_gravity_and_flow(img, opt.tilt ? camera_theta : 0.0, 0.05 * opt.width, 0.60 * opt.height, legend_px());
+    if (opt.annotate && arrows_size > 0)
+      draw_gravity_and_flow(img, opt.tilt ? camera_theta : 0.0, arrows_x, arrows_y, arrows_size);
     stats.draw_s = seconds_since(td);
     stats.grains = std::size_t(n);
     stats.drawn = keep.size();
@@ -464,6 +527,8 @@ const RenderStats& GrainRenderer::stats() const { return impl_->stats; }
 const RenderOptions& GrainRenderer::options() const { return impl_->opt; }
 std::array<double, 3> GrainRenderer::sliding_shares() const { return impl_->shares; }
 double GrainRenderer::pixels_per_unit() const { return impl_->opt.height / impl_->view_height; }
+std::array<double, 4> GrainRenderer::grains_box() const { return impl_->grains_px; }
+std::array<double, 4> GrainRenderer::arrows_box() const { return impl_->arrows_px; }
 
 std::array<double, 2> GrainRenderer::project(const double world[3]) const {
   vtkNew<vtkCoordinate> c;

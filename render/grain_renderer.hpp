@@ -26,6 +26,10 @@ struct RenderOptions {
   bool cutaway = false;             // only the back half (y > ly/2): the mid-plane's grains show
   double velocity_max = 0.0;        // top of the speed colour bar, sqrt(gd) (0 = this frame's largest)
   int coordination_max = 0;         // top of the coordination colour bar (0 = this frame's largest)
+  // Labels of the gravity and flow arrows this many pixels high (0 = the legend's size; the
+  // arrows shrink to fit; -1 = no arrows). They go where no grain, title or legend is; when a
+  // box fills the view the grains give up a strip on the left for them.
+  int arrows_px = 0;
 };
 
 struct RenderStats {
@@ -50,6 +54,10 @@ class GrainRenderer {
   std::array<double, 2> project(const double world[3]) const;
   // Pixels per unit length at that point (the on-screen radius of a grain of radius 1).
   double pixels_per_unit() const;
+  // In the last render's pixels (x0, y0, x1, y1; y down): the framed box's bounds as projected
+  // (every grain lies inside), and the arrows of gravity and flow (all 0 when none were drawn).
+  std::array<double, 4> grains_box() const;
+  std::array<double, 4> arrows_box() const;
   const RenderStats& stats() const;
   // Shares of the flowing grains in each sliding state of the last render (sliding, sticking,
   // no contact), for legends.

@@ -135,8 +135,13 @@ class PanelFigure {
     title_px_ = std::max(14, int(std::lround(0.085 * h)));
     text_px_ = std::max(12, int(std::lround(0.065 * h)));
     header_ = int(std::lround(2.9 * title_px_));
+    // The arrows of gravity and flow get a column of their own left of the panels, where no
+    // grain is whatever the box (even width: the movie's H.264 frames need one).
+    const auto e = gravity_and_flow_extent(0.0, text_px_);  // the widest: a level chute
+    arrows_w_ = 2 * int(std::ceil(0.5 * (e[2] - e[0] + 0.8 * text_px_)));
   }
-  int width() const { return panels_ * spec_.panel_width; }
+  int width() const { return arrows_w_ + panels_ * spec_.panel_width; }
+  int panel_x(std::size_t k) const { return arrows_w_ + int(k) * spec_.panel_width; }
   int height() const { return header_ + spec_.panel_height; }
 
   RgbImage compose(const std::vector<RgbImage>& row, const std::vector<std::array<double, 3>>& shares,
@@ -148,13 +153,15 @@ class PanelFigure {
     draw_text(out, clock, width() - int(0.4 * title_px_), int(0.2 * title_px_), title_px_, Anchor::TopRight);
     legend(out, int(1.65 * title_px_));
     for (std::size_t k = 0; k < row.size(); ++k) {
-      const int x0 = int(k) * spec_.panel_width;
+      const int x0 = panel_x(k);
       paste(out, row[k], x0, header_);
       char b[96];
       std::snprintf(b, sizeof b, "μ = %g: %.0f %% of grains slide", mu[k], 100 * shares[k][0]);
       draw_text(out, b, x0 + spec_.panel_width / 2, header_ + int(0.15 * text_px_), text_px_, Anchor::TopCentre);
     }
-    draw_gravity_and_flow(out, theta, 0.03 * spec_.panel_width, header_ + 0.55 * spec_.panel_height, text_px_);
+    const auto e = gravity_and_flow_extent(theta, text_px_);
+    draw_gravity_and_flow(out, theta, 0.5 * (arrows_w_ - e[2] - e[0]),
+                          header_ + 0.5 * (spec_.panel_height - e[3] - e[1]), text_px_);
     return out;
   }
 
@@ -180,7 +187,7 @@ class PanelFigure {
   }
   const DemoSpec& spec_;
   std::string headline_;
-  int panels_, title_px_ = 0, text_px_ = 0, header_ = 0;
+  int panels_, title_px_ = 0, text_px_ = 0, header_ = 0, arrows_w_ = 0;
 };
 
 // The panels at frame f: one renderer, its camera fitted to the first picture drawn (the
@@ -235,6 +242,7 @@ DemoRenderResult render_demo(const DemoSpec& spec, const std::string& dir, const
     opt.height = spec.panel_height;
     opt.color = parse_color_by(spec.color);
     opt.annotate = false;  // one title, legend and clock for the figure, not one per panel
+    opt.arrows_px = -1;    // and the arrows in a column of the figure's own
     opt.cutaway = spec.cutaway;
     GrainRenderer renderer(opt);
     const PanelFigure figure(spec, pts, fr.runs.size());

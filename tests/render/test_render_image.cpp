@@ -124,3 +124,68 @@ TEST_F(RenderImage, HiddenGrainTestDoesNotChangeThePicture) {
 
 }  // namespace
 }  // namespace chute
+
+namespace chute {
+namespace {
+
+// A box full of grains, lx × ly × h: in a tiny one the grains fill the view.
+testing::ConstructedState packed_box(double lx, double ly, double h) {
+  testing::ConstructedState s;
+  s.box.lx = lx;
+  s.box.ly = ly;
+  s.theta_deg = 27.5;
+  for (double z = 0.5; z < h; z += 1.0)
+    for (double y = 0.5; y < ly; y += 1.0)
+      for (double x = 0.5; x < lx; x += 1.0) s.add(x, y, z, 0.5, z < 1.0);
+  return s;
+}
+
+bool overlaps(const std::array<double, 4>& a, double x0, double y0, double x1, double y1) {
+  return a[0] < x1 && x0 < a[2] && a[1] < y1 && y0 < a[3];
+}
+}  // namespace
+
+// The arrows of gravity and flow go where no grain is: outside the projected box (and so off
+// every grain's disc), inside the picture, clear of the legend; and they are drawn there.
+TEST_F(RenderImage, ArrowsStayOffTheGrainsEvenInATinyBox) {
+  const struct {
+    double lx, ly, h;
+    ColorBy color;
+  } cases[] = {{3, 3, 4, ColorBy::Sliding}, {4, 4, 4, ColorBy::Velocity}, {6, 6, 4, ColorBy::Coordination},
+               {20, 4, 3, ColorBy::Sliding}, {3, 3, 12, ColorBy::Sliding}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE("box " + std::to_string(c.lx) + " x " + std::to_string(c.ly) + " x " + std::to_string(c.h));
+    const testing::ConstructedState s = packed_box(c.lx, c.ly, c.h);
+    RenderOptions o;
+    o.width = 640;
+    o.height = 480;
+    o.color = c.color;
+    GrainRenderer r(o);
+    const RgbImage img = r.render(grains_dataset(s.snapshot(), c.h));
+    const auto a = r.arrows_box(), g = r.grains_box();
+    ASSERT_GT(a[2] - a[0], 20) << "no arrows drawn";
+    EXPECT_GE(a[0], 0);
+    EXPECT_GE(a[1], 0);
+    EXPECT_LE(a[2], o.width);
+    EXPECT_LE(a[3], o.height);
+    EXPECT_FALSE(overlaps(a, g[0], g[1], g[2], g[3])) << "arrows inside the grains' box";
+    const double rp = 0.5 * r.pixels_per_unit();
+    for (std::size_t i = 0; i < s.grains.size(); ++i) {
+      const auto p = r.project(s.grains.x[i].data());
+      ASSERT_FALSE(overlaps(a, p[0] - rp, p[1] - rp, p[0] + rp, p[1] + rp)) << "grain " << i << " under the arrows";
+      EXPECT_TRUE(p[0] - rp >= g[0] - 1 && p[0] + rp <= g[2] + 1 && p[1] - rp >= g[1] - 1 && p[1] + rp <= g[3] + 1)
+          << "grain " << i << " outside the box the arrows avoid";
+    }
+    if (c.color == ColorBy::Sliding)  // the legend's box: x from 75.5 %, y from 30 % to 50 % of the picture
+      EXPECT_FALSE(overlaps(a, 0.755 * o.width, 0.30 * o.height, o.width, 0.50 * o.height)) << "arrows over the legend";
+    if (const char* keep = std::getenv("CHUTELAB_TEST_KEEP"))
+      write_png(img, std::string(keep) + "/arrows_" + std::to_string(int(c.lx)) + "x" + std::to_string(int(c.h)) + ".png");
+    // The flow arrow's colour is there, inside the arrows' box.
+    std::size_t flow_px = 0;
+    for (int y = int(a[1]); y < int(a[3]); ++y)
+      for (int x = int(a[0]); x < int(a[2]); ++x) flow_px += colour_distance(img.at(x, y), kColourSticking) < 10;
+    EXPECT_GT(flow_px, 100u);
+  }
+}
+
+}  // namespace chute
