@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/snapshot.hpp"
+#include "tiny_chute.hpp"
 
 namespace chute::testing {
 
@@ -69,14 +70,6 @@ inline int run_chutelab(const std::string& args) {
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   return nlohmann::json::parse(f);
-}
-
-// A tiny soft chute for real runs: 6 x 6 d, k_n = 5.6e3 (k0/1000), dt = t_c/25.
-inline std::string tiny_chute(double h, const std::string& rest) {
-  std::ostringstream o;
-  o << "seed = 3\n[box]\nlx = 6.0\nly = 6.0\nh = " << h << "\n[contact]\nk_n = 5.6e3\n[time]\nn_c = 25\n"
-    << rest << "\n";
-  return o.str();
 }
 
 // A run of `scene_body` shared by every test that asks for the same scene with the same

@@ -23,6 +23,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tiny_chute.hpp"
+
 extern char** environ;
 
 namespace chute::testing_util {
@@ -43,10 +45,9 @@ inline std::string base_cache_dir() { return (fs::path(::testing::TempDir()) / "
 // A tiny chute (6 x 6 d, H = 3 d: 108 flowing grains on ~140 base grains, soft grains).
 inline std::string tiny_scene(double erase = 2.0, double relax = 2.0, double measure = 2.0) {
   std::ostringstream o;
-  o << "seed = 3\n[box]\nlx = 6.0\nly = 6.0\nh = 3.0\n[contact]\nk_n = 5.6e3\n[time]\nn_c = 25\n"
-    << "[base]\ncache_dir = \"" << base_cache_dir() << "\"\n[protocol]\nerase_duration = " << erase
-    << "\nrelax_duration = " << relax << "\nmeasure_duration = " << measure << "\n";
-  return o.str();
+  o << "[base]\ncache_dir = \"" << base_cache_dir() << "\"\n[protocol]\nerase_duration = " << erase
+    << "\nrelax_duration = " << relax << "\nmeasure_duration = " << measure;
+  return testing::tiny_chute(3.0, o.str());
 }
 
 inline void write_file(const std::string& path, const std::string& text) {

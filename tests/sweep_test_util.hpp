@@ -10,38 +10,20 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <map>
 #include <string>
+#include <vector>
+
+#include "tiny_chute.hpp"
 
 namespace chute::sweep_test {
 
 namespace fs = std::filesystem;
 
-struct Tmp {
-  fs::path dir;
-  Tmp() {
-    dir = fs::temp_directory_path() / ("chutelab-sweep-" + std::to_string(::getpid()) + "-" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Tmp() { fs::remove_all(dir); }
-};
+using Tmp = testing::TestFolder;
 
-// The tiny chute of the run tests: 108 flowing grains, 3 time units in all.
-inline const char* kTinyScene = R"(seed = 3
-[box]
-lx = 6.0
-ly = 6.0
-h = 3.0
-[contact]
-k_n = 5.6e3
-[time]
-n_c = 20
-[base]
-pack_height = 5.0
-[flow]
-theta_deg = 28.0
-)";
+// The tiny chute of the run tests at θ = 28°: 108 flowing grains, 3 time units in all.
+inline const std::string kTinyScene = testing::tiny_poured_chute("[flow]\ntheta_deg = 28.0\n");
 
 // Its fidelity: what the presets would make of it, at test size.
 inline const char* kTinyFidelity = R"([fidelity]
@@ -73,5 +55,49 @@ inline int sh(const std::string& cmd, std::string* out = nullptr) {
 }
 
 inline std::string chutelab() { return test_paths::binary; }
+
+// A CSV file (table.csv, tradeoff.csv) as rows of column -> cell; quoted cells may hold commas
+// and doubled quotes.
+inline std::vector<std::map<std::string, std::string>> read_csv_rows(const fs::path& p) {
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cur;
+    bool q = false;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      const char c = l[i];
+      if (q && c == '"' && i + 1 < l.size() && l[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        q = !q;
+      } else if (c == ',' && !q) {
+        cells.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    cells.push_back(cur);
+    return cells;
+  };
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  const auto head = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(f, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> r;
+    for (std::size_t i = 0; i < head.size() && i < cells.size(); ++i) r[head[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// A row without the run's cost (wall and CPU time differ from one run to the next).
+inline std::map<std::string, std::string> without_cost(std::map<std::string, std::string> row) {
+  for (const char* k : {"wall_s", "cpu_s", "particle_steps_per_s"}) row.erase(k);
+  return row;
+}
 
 }  // namespace chute::sweep_test

@@ -12,41 +12,21 @@
 #include <sstream>
 
 #include "io/state_file.hpp"
+#include "tiny_chute.hpp"
 
 namespace fs = std::filesystem;
 using namespace chute;
 
 namespace {
-struct Tmp {
-  fs::path dir;
-  Tmp() {
-    dir = fs::temp_directory_path() / ("chutelab-test-" + std::to_string(::getpid()) + "-" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Tmp() { fs::remove_all(dir); }
-};
+using Tmp = chute::testing::TestFolder;
 
-const char* kTinyScene = R"(# tiny chute for tests
-seed = 3
-[box]
-lx = 6.0
-ly = 6.0
-h = 3.0
-[contact]
-k_n = 5.6e3
-[time]
-n_c = 20
-[base]
-pack_height = 5.0
-[flow]
+const std::string kTinyScene = chute::testing::tiny_poured_chute(R"([flow]
 theta_deg = 28.0
 [protocol]
 erase_duration = 1.0
 relax_duration = 1.0
 measure_duration = 1.0
-)";
+)");
 
 int run(const std::string& args, std::string* out = nullptr) {
   const std::string log = (fs::temp_directory_path() / ("chutelab-test-out-" + std::to_string(::getpid()))).string();

@@ -108,18 +108,7 @@ TEST(ThetaStopFit, RecoversTheParametersOfSyntheticData) {
 #include "sweep_test_util.hpp"
 
 namespace {
-const char* kTinyStaged = R"(seed = 3
-[box]
-lx = 6.0
-ly = 6.0
-h = 3.0
-[contact]
-k_n = 5.6e3
-[time]
-n_c = 20
-[base]
-pack_height = 5.0
-[profiles]
+const std::string kTinyStaged = chute::testing::tiny_poured_chute(R"([profiles]
 converge_tol = 0.5
 [regime]
 arrest_decay_window = 6.0
@@ -141,7 +130,7 @@ theta_deg = 24.0
 duration = 0.0
 measure = true
 until = "measured"
-)";
+)");
 
 std::map<std::string, std::string> csv_row(const std::string& text, std::size_t k) {
   std::istringstream in(text);

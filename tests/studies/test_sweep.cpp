@@ -21,57 +21,13 @@ using namespace chute::sweep_test;
 
 namespace {
 
-// table.csv as rows of column → cell (the cells here hold no commas but the fidelity's,
-// which is quoted).
-std::vector<std::map<std::string, std::string>> read_table(const fs::path& p) {
-  std::ifstream f(p);
-  std::string line;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string cur;
-    bool q = false;
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      const char c = l[i];
-      if (q && c == '"' && i + 1 < l.size() && l[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        q = !q;
-      } else if (c == ',' && !q) {
-        cells.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    cells.push_back(cur);
-    return cells;
-  };
-  std::getline(f, line);
-  const auto head = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(f, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> r;
-    for (std::size_t i = 0; i < head.size() && i < cells.size(); ++i) r[head[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 // The same rows, the run's cost aside (wall time differs from one run to the next).
 bool same_results(const std::vector<std::map<std::string, std::string>>& a,
                   const std::vector<std::map<std::string, std::string>>& b) {
   if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    auto strip = [](std::map<std::string, std::string> r) {
-      r.erase("wall_s");
-      r.erase("particle_steps_per_s");
-      r.erase("cpu_s");
-      return r;
-    };
-    if (strip(a[i]) != strip(b[i])) return false;
-  }
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (without_cost(a[i]) != without_cost(b[i])) return false;
   return true;
 }
 
@@ -104,7 +60,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   EXPECT_FALSE(fs::exists(t.dir / "local"));  // a dry run writes nothing
 
   ASSERT_EQ(sh(sweep + " --jobs 2 --threads-per-run 1 --out " + (t.dir / "local").string(), &log), 0) << log;
-  const auto local = read_table(t.dir / "local" / "table.csv");
+  const auto local = read_csv_rows(t.dir / "local" / "table.csv");
   ASSERT_EQ(local.size(), 4u) << read(t.dir / "local" / "table.csv");
   const char* names[] = {"theta20_mu0.3", "theta20_mu0.5", "theta28_mu0.3", "theta28_mu0.5"};
   for (std::size_t i = 0; i < 4; ++i) {
@@ -139,7 +95,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   ASSERT_EQ(sh(sweep + " --jobs 2 --threads-per-run 1 --out " + (t.dir / "local").string(), &log), 0) << log;
   EXPECT_NE(log.find("1 to run, 3 finished before"), std::string::npos) << log;
   EXPECT_NE(log.find("theta28_mu0.3: ok"), std::string::npos) << log;
-  EXPECT_TRUE(same_results(read_table(t.dir / "local" / "table.csv"), local));  // the same run again
+  EXPECT_TRUE(same_results(read_csv_rows(t.dir / "local" / "table.csv"), local));  // the same run again
 
   // The same sweep over two MPI ranks: the same rows (runs are deterministic at one thread).
   if (!mpi_built() || sh("command -v mpirun") != 0)
@@ -153,7 +109,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   EXPECT_NE(sh("timeout 60 mpirun -n 2 --oversubscribe --allow-run-as-root " + chutelab() + " sweep " +
                    (t.dir / "bad.toml").string() + " --out " + (t.dir / "bad").string(), &log), 124) << log;
   EXPECT_NE(log.find("no point has a valid scene"), std::string::npos) << log;
-  const auto mpi = read_table(t.dir / "mpi" / "table.csv");
+  const auto mpi = read_csv_rows(t.dir / "mpi" / "table.csv");
   ASSERT_EQ(mpi.size(), local.size());
   for (std::size_t i = 0; i < local.size(); ++i) {
     ASSERT_EQ(mpi[i].size(), local[i].size());
@@ -186,7 +142,7 @@ name = "init"
   EXPECT_NE(log.find("en2_initnew"), std::string::npos) << log;
   EXPECT_EQ(sh(sweep + " --jobs 2", &log), 1) << log;
   EXPECT_NE(log.find("error: point en2_initnew: contact.e_n: value 2.0 is out of range"), std::string::npos) << log;
-  const auto rows = read_table(t.dir / "out" / "table.csv");
+  const auto rows = read_csv_rows(t.dir / "out" / "table.csv");
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].at("point"), "en0.88_initnew");
   EXPECT_EQ(rows[0].at("status"), "ok");
@@ -227,7 +183,7 @@ TEST(SweepRun, AnInterruptedSweepStopsItsRunsAndSaysSo) {
   ASSERT_EQ(::waitpid(pid, &st, 0), pid);
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 3) << read(log);
-  const auto rows = read_table(t.dir / "out" / "table.csv");
+  const auto rows = read_csv_rows(t.dir / "out" / "table.csv");
   ASSERT_EQ(rows.size(), 2u) << read(log);
   for (auto& r : rows) EXPECT_EQ(r.at("status"), "interrupted") << r.at("point") << ": " << r.at("error");
   EXPECT_NE(read(log).find("2 interrupted"), std::string::npos) << read(log);

@@ -53,32 +53,8 @@ std::string chain_sweep(const fs::path& dir, const std::string& vary) {
 
 // table.csv rows by point name (no quoted commas here but the fidelity's, which is the same in every row).
 std::map<std::string, std::map<std::string, std::string>> table_by_point(const fs::path& p) {
-  std::ifstream f(p);
-  std::string line;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string cur;
-    bool q = false;
-    for (char c : l) {
-      if (c == '"') q = !q;
-      else if (c == ',' && !q) {
-        cells.push_back(cur);
-        cur.clear();
-      } else cur += c;
-    }
-    cells.push_back(cur);
-    return cells;
-  };
-  std::getline(f, line);
-  const auto head = split(line);
   std::map<std::string, std::map<std::string, std::string>> rows;
-  while (std::getline(f, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> r;
-    for (std::size_t i = 0; i < head.size() && i < cells.size(); ++i)
-      if (head[i] != "wall_s" && head[i] != "cpu_s" && head[i] != "particle_steps_per_s") r[head[i]] = cells[i];
-    rows[r["point"]] = r;
-  }
+  for (const auto& r : read_csv_rows(p)) rows[r.at("point")] = without_cost(r);
   return rows;
 }
 

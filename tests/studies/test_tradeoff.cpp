@@ -16,6 +16,7 @@
 #include "io/profile_files.hpp"
 #include "measure/deviation.hpp"
 #include "measure_fixtures.hpp"
+#include "sweep_test_util.hpp"
 
 namespace chute {
 namespace {
@@ -258,35 +259,6 @@ TEST(Health, RunPrintsEnergyResidualAndOverlaps) {
   fs::remove_all(dir);
 }
 
-// tradeoff.csv as rows of column → cell (cells with commas are quoted).
-std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
-  std::ifstream f(path);
-  std::string line;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string cur;
-    bool q = false;
-    for (char c : l) {
-      if (c == '"') q = !q;
-      else if (c == ',' && !q) {
-        cells.push_back(cur);
-        cur.clear();
-      } else cur += c;
-    }
-    cells.push_back(cur);
-    return cells;
-  };
-  std::getline(f, line);
-  const auto head = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(f, line)) {
-    const auto c = split(line);
-    std::map<std::string, std::string> r;
-    for (std::size_t k = 0; k < head.size() && k < c.size(); ++k) r[head[k]] = c[k];
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 TEST(TradeoffRun, TinyStudyEndToEndAndResumed) {
   const std::string dir = testing::temp_dir("tradeoff-run");
@@ -294,7 +266,7 @@ TEST(TradeoffRun, TinyStudyEndToEndAndResumed) {
   const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(test_paths::binary) + " tradeoff " + scene + " --out " + dir +
                           "/study --axes k_n,n_c,t_avg --k-n 5.6e3,2.8e3 --n-c 25,12 --t-avg 1,0.5 --prepare 2 --relax 0.5 --jobs 2";
   ASSERT_EQ(std::system((cmd + " > " + dir + "/log.txt 2>&1").c_str()), 0);
-  const auto rows = read_csv(dir + "/study/tradeoff.csv");
+  const auto rows = sweep_test::read_csv_rows(dir + "/study/tradeoff.csv");
   ASSERT_EQ(rows.size(), 4u);
   const auto ref = testing::read_json(dir + "/study/reference/summary.json");
   const auto kn = testing::read_json(dir + "/study/kn_k0-2000/summary.json");
