@@ -268,111 +268,109 @@ std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, 
   return o.str();
 }
 
-int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string file = a.file.empty() ? default_demo_file() : a.file;
-  const std::string dir = a.out.empty() ? "runs/demo" : a.out;
-  DemoSpec spec;
-  std::vector<std::vector<std::string>> sets;
-  std::vector<double> durations;  // simulated time of each μ's protocol
-  double shortest_run = INFINITY;  // simulated time of the shortest protocol
-  try {
-    spec = read_demo_file(file);
-    prepare_run_folder(dir, a.force);
-    write_text_atomic(dir + "/flow.toml", spec.scene_toml);
-    // Validate every panel's scene before anything runs (bad input: exit 2, nothing lost).
-    for (double mu : spec.mu) {
-      std::vector<std::string> s = spec.sets_for(mu);
-      s.insert(s.end(), a.sets.begin(), a.sets.end());
-      Scene sc = Scene::from_file(dir + "/flow.toml", s);
-      const ChuteConfig cfg = chute_config(sc);
-      double total = 0;
-      for (const auto& st : cfg.stages) total += st.duration;
-      shortest_run = std::min(shortest_run, total);
-      durations.push_back(total);
-      sets.push_back(s);
-    }
-    const auto extra = a.render ? demo_render_sets(spec, shortest_run) : std::vector<std::string>{};
-    for (auto& s : sets) s.insert(s.end(), extra.begin(), extra.end());
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const RunFolderError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  }
-  const int parallel = std::max(1, std::min<int>(a.parallel > 0 ? a.parallel : spec.parallel, int(spec.mu.size())));
-  auto say = [&](const std::string& m) {
-    if (!a.quiet) {
-      std::printf("%s\n", m.c_str());
-      std::fflush(stdout);
-    }
-  };
-  // Pour (or load) the shared base once, before the runs share it (two runs pouring at once
-  // would write the same cache file). One run's threads: several OpenMP threads on a tiny
-  // pour only spin when the machine is shared.
-  try {
-    Scene sc = Scene::from_file(dir + "/flow.toml", sets.front());
-    prepare_initial_state(sc, chute_config(sc), spec.threads_per_run, say);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
-  say("demo: " + std::to_string(spec.mu.size()) + " runs (μ =" +
-      [&] { std::string s; for (double m : spec.mu) s += " " + mu_text(m); return s; }() + "), " +
-      std::to_string(parallel) + " at a time, " + std::to_string(spec.threads_per_run) + " thread(s) each -> " + dir);
+namespace {
 
-  std::vector<DemoPoint> pts(spec.mu.size());
-  std::vector<int> state(spec.mu.size(), 0);  // 0 waiting, 1 running, 2 done
+using Say = std::function<void(const std::string&)>;
+
+// The demo file read and every panel's scene validated before anything runs.
+struct DemoPlan {
+  std::string file, dir;
+  DemoSpec spec;
+  std::vector<std::vector<std::string>> sets;  // each μ's scene overrides
+  std::vector<double> durations;               // simulated time of each μ's protocol
+  int parallel = 1;                            // runs at a time
+};
+
+// Reads the demo file, makes the demo folder and validates every panel's scene (bad input:
+// SceneError or RunFolderError, nothing lost).
+DemoPlan plan_demo(const DemoArgs& a) {
+  DemoPlan p;
+  p.file = a.file.empty() ? default_demo_file() : a.file;
+  p.dir = a.out.empty() ? "runs/demo" : a.out;
+  p.spec = read_demo_file(p.file);
+  prepare_run_folder(p.dir, a.force);
+  write_text_atomic(p.dir + "/flow.toml", p.spec.scene_toml);
+  double shortest_run = INFINITY;  // simulated time of the shortest protocol
+  for (double mu : p.spec.mu) {
+    std::vector<std::string> s = p.spec.sets_for(mu);
+    s.insert(s.end(), a.sets.begin(), a.sets.end());
+    Scene sc = Scene::from_file(p.dir + "/flow.toml", s);
+    const ChuteConfig cfg = chute_config(sc);
+    double total = 0;
+    for (const auto& st : cfg.stages) total += st.duration;
+    shortest_run = std::min(shortest_run, total);
+    p.durations.push_back(total);
+    p.sets.push_back(s);
+  }
+  const auto extra = a.render ? demo_render_sets(p.spec, shortest_run) : std::vector<std::string>{};
+  for (auto& s : p.sets) s.insert(s.end(), extra.begin(), extra.end());
+  p.parallel = std::max(1, std::min<int>(a.parallel > 0 ? a.parallel : p.spec.parallel, int(p.spec.mu.size())));
+  return p;
+}
+
+// One panel's run, its numbers read from its summary.json.
+DemoPoint run_panel(const DemoPlan& p, const DemoArgs& a, const DemoRunFn& run, std::size_t i) {
+  RunArgs ra;
+  ra.scene = p.dir + "/flow.toml";
+  ra.sets = p.sets[i];
+  ra.out = p.dir + "/" + mu_label(p.spec.mu[i]);
+  ra.threads = p.spec.threads_per_run;
+  ra.force = a.force;
+  ra.quiet = true;
+  nlohmann::json s;
+  const double cpu0 = thread_cpu_seconds();  // one OpenMP thread runs on this thread
+  const int rc = run(ra, &s);
+  const double cpu = thread_cpu_seconds() - cpu0;
+  DemoPoint pt = point_from_summary(p.spec.mu[i], s);
+  if (pt.cpu_s == 0 && p.spec.threads_per_run == 1) pt.cpu_s = cpu;
+  pt.rc = rc;
+  pt.dir = ra.out;
+  return pt;
+}
+
+std::string finished_line(const DemoPoint& p) {
+  if (p.rc == 0)
+    return "  μ = " + mu_text(p.mu) + " done in " + fmt_value(p.wall_s, 3) + " s: ⟨V_x⟩ = " + fmt_measured(p.vx) +
+           ", ⟨T⟩ = " + fmt_measured(p.T) + ", ⟨χ⟩ = " + fmt_measured(p.chi);
+  return "  μ = " + mu_text(p.mu) + " failed (exit code " + std::to_string(p.rc) + "), see " + p.dir;
+}
+
+// Every panel, `parallel` at a time, longest first (with runs of unequal length the cores then
+// finish together); a progress line every progress_interval wall seconds. In the demo file's order.
+std::vector<DemoPoint> run_panels(const DemoPlan& p, const DemoArgs& a, const DemoRunFn& run, const Say& say,
+                                  std::chrono::steady_clock::time_point t0) {
+  const std::size_t n = p.spec.mu.size();
+  std::vector<DemoPoint> pts(n);
+  std::vector<int> state(n, 0);  // 0 waiting, 1 running, 2 done
   std::mutex mx;
   std::condition_variable cv;
-  // Longest runs first: with runs of unequal length the cores then finish together.
-  std::vector<std::size_t> order(spec.mu.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return durations[x] > durations[y]; });
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return p.durations[x] > p.durations[y]; });
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t n; (n = next.fetch_add(1)) < order.size();) {
-      const std::size_t i = order[n];
+    for (std::size_t k; (k = next.fetch_add(1)) < order.size();) {
+      const std::size_t i = order[k];
       { std::lock_guard<std::mutex> l(mx); state[i] = 1; }
-      RunArgs ra;
-      ra.scene = dir + "/flow.toml";
-      ra.sets = sets[i];
-      ra.out = dir + "/" + mu_label(spec.mu[i]);
-      ra.threads = spec.threads_per_run;
-      ra.force = a.force;
-      ra.quiet = true;
-      nlohmann::json s;
-      const double cpu0 = thread_cpu_seconds();  // one OpenMP thread runs on this thread
-      const int rc = run(ra, &s);
-      const double cpu = thread_cpu_seconds() - cpu0;
-      DemoPoint p = point_from_summary(spec.mu[i], s);
-      if (p.cpu_s == 0 && spec.threads_per_run == 1) p.cpu_s = cpu;
-      p.rc = rc;
-      p.dir = ra.out;
+      const DemoPoint pt = run_panel(p, a, run, i);
       std::lock_guard<std::mutex> l(mx);
-      pts[i] = p;
+      pts[i] = pt;
       state[i] = 2;
-      if (rc == 0)
-        say("  μ = " + mu_text(p.mu) + " done in " + fmt_value(p.wall_s, 3) + " s: ⟨V_x⟩ = " + fmt_measured(p.vx) +
-            ", ⟨T⟩ = " + fmt_measured(p.T) + ", ⟨χ⟩ = " + fmt_measured(p.chi));
-      else
-        say("  μ = " + mu_text(p.mu) + " failed (exit code " + std::to_string(rc) + "), see " + ra.out);
+      say(finished_line(pt));
       cv.notify_all();
     }
   };
   std::vector<std::thread> pool;
-  for (int k = 0; k < parallel; ++k) pool.emplace_back(worker);
+  for (int k = 0; k < p.parallel; ++k) pool.emplace_back(worker);
   {
-    // Progress: which runs are going, every progress_interval wall seconds.
     std::unique_lock<std::mutex> l(mx);
     while (!std::all_of(state.begin(), state.end(), [](int s) { return s == 2; })) {
       if (cv.wait_for(l, std::chrono::duration<double>(a.progress_interval)) == std::cv_status::timeout) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::string s = "  [" + fmt_value(el, 3) + " s] running:";
-        for (std::size_t i = 0; i < state.size(); ++i)
-          if (state[i] == 1) s += " μ = " + mu_text(spec.mu[i]);
-        s += ", done " + std::to_string(std::count(state.begin(), state.end(), 2)) + " of " + std::to_string(state.size());
+        for (std::size_t i = 0; i < n; ++i)
+          if (state[i] == 1) s += " μ = " + mu_text(p.spec.mu[i]);
+        s += ", done " + std::to_string(std::count(state.begin(), state.end(), 2)) + " of " + std::to_string(n);
         l.unlock();
         say(s);
         l.lock();
@@ -380,21 +378,20 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
     }
   }
   for (auto& t : pool) t.join();
+  return pts;
+}
 
-  std::vector<DemoPoint> by_mu = pts;
-  std::sort(by_mu.begin(), by_mu.end(), [](const DemoPoint& x, const DemoPoint& y) { return x.mu < y.mu; });
-  nlohmann::json flow;
+// The first finished run's summary.json: the flow's parameters for the summary's second line.
+nlohmann::json flow_of(const std::vector<DemoPoint>& by_mu) {
   for (const auto& p : by_mu) {
     std::ifstream f(p.dir + "/summary.json");
-    if (p.rc == 0 && f) {
-      flow = nlohmann::json::parse(f, nullptr, false);
-      break;
-    }
+    if (p.rc == 0 && f) return nlohmann::json::parse(f, nullptr, false);
   }
-  DemoResult res;
-  res.points = by_mu;
-  res.summary = demo_summary_text(spec, flow, by_mu);
-  // Files: the table and the numbers, then the pictures.
+  return {};
+}
+
+// demo.json: every panel's numbers and the verdict on the two trends (wall_s added at the end).
+nlohmann::json demo_json(const std::string& file, const DemoSpec& spec, const std::vector<DemoPoint>& by_mu) {
   nlohmann::json dj;
   dj["demo_file"] = file;
   dj["title"] = spec.title;
@@ -414,19 +411,67 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
                    {"vx_mu_min", by_mu.empty() ? 0.0 : by_mu[tv.i_min].mu}, {"vx_z_fall", tv.z_fall},
                    {"vx_z_rise", tv.z_rise}, {"T_non_monotonic", tt.non_monotonic()}, {"T_rises_after_min", tt.rises},
                    {"T_mu_min", by_mu.empty() ? 0.0 : by_mu[tt.i_min].mu}, {"T_z_fall", tt.z_fall}, {"T_z_rise", tt.z_rise}};
+  return dj;
+}
+
+// The pictures (when asked), then demo.json, table.md and summary.txt; their paths in res.files.
+void write_demo_files(const DemoPlan& p, const DemoArgs& a, nlohmann::json dj, DemoResult& res,
+                      std::chrono::steady_clock::time_point t0) {
+  if (a.render) {
+    const DemoRenderResult r = render_demo(p.spec, p.dir, res.points);
+    res.files = r.files;
+    if (!r.note.empty()) res.summary += "(" + r.note + ")\n";
+  }
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  dj["wall_s"] = res.wall_s;
+  res.summary += "Demo wall time: " + fmt_value(res.wall_s, 3) + " s. Files in " + p.dir + "/\n";
+  write_text_atomic(p.dir + "/demo.json", dj.dump(2) + "\n");
+  write_text_atomic(p.dir + "/table.md", demo_table_markdown(res.points));
+  write_text_atomic(p.dir + "/summary.txt", res.summary);
+  for (const char* f : {"demo.json", "table.md", "summary.txt"}) res.files.push_back(p.dir + "/" + f);
+}
+
+}  // namespace
+
+int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DemoPlan plan;
   try {
-    if (a.render) {
-      const DemoRenderResult r = render_demo(spec, dir, by_mu);
-      res.files = r.files;
-      if (!r.note.empty()) res.summary += "(" + r.note + ")\n";
+    plan = plan_demo(a);
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const RunFolderError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  const Say say = [&](const std::string& m) {
+    if (!a.quiet) {
+      std::printf("%s\n", m.c_str());
+      std::fflush(stdout);
     }
-    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    dj["wall_s"] = res.wall_s;
-    res.summary += "Demo wall time: " + fmt_value(res.wall_s, 3) + " s. Files in " + dir + "/\n";
-    write_text_atomic(dir + "/demo.json", dj.dump(2) + "\n");
-    write_text_atomic(dir + "/table.md", demo_table_markdown(by_mu));
-    write_text_atomic(dir + "/summary.txt", res.summary);
-    for (const char* f : {"demo.json", "table.md", "summary.txt"}) res.files.push_back(dir + "/" + f);
+  };
+  // Pour (or load) the shared base once, before the runs share it (two runs pouring at once
+  // would write the same cache file). One run's threads: several OpenMP threads on a tiny
+  // pour only spin when the machine is shared.
+  try {
+    Scene sc = Scene::from_file(plan.dir + "/flow.toml", plan.sets.front());
+    prepare_initial_state(sc, chute_config(sc), plan.spec.threads_per_run, say);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  std::string mus;
+  for (double m : plan.spec.mu) mus += " " + mu_text(m);
+  say("demo: " + std::to_string(plan.spec.mu.size()) + " runs (μ =" + mus + "), " + std::to_string(plan.parallel) +
+      " at a time, " + std::to_string(plan.spec.threads_per_run) + " thread(s) each -> " + plan.dir);
+
+  DemoResult res;
+  res.points = run_panels(plan, a, run, say, t0);
+  std::sort(res.points.begin(), res.points.end(), [](const DemoPoint& x, const DemoPoint& y) { return x.mu < y.mu; });
+  res.summary = demo_summary_text(plan.spec, flow_of(res.points), res.points);
+  try {
+    write_demo_files(plan, a, demo_json(plan.file, plan.spec, res.points), res, t0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
@@ -435,7 +480,7 @@ int run_demo(const DemoArgs& a, DemoResult* result, DemoRunFn run) {
     std::printf("\n%s", res.summary.c_str());
     std::fflush(stdout);
   }
-  const bool failed = std::any_of(by_mu.begin(), by_mu.end(), [](const DemoPoint& p) { return p.rc != 0; });
+  const bool failed = std::any_of(res.points.begin(), res.points.end(), [](const DemoPoint& p) { return p.rc != 0; });
   if (result) *result = std::move(res);
   return failed ? 1 : 0;
 }
