@@ -10,7 +10,7 @@
 
 #include "measure/regime.hpp"
 #include "measure/timeseries_observer.hpp"
-#include "measure_fixtures.hpp"
+#include "measure_runs.hpp"
 
 namespace chute {
 namespace {
@@ -98,23 +98,10 @@ TEST(Regime, TooFewSamplesIsTransient) {
 // ---- real runs (tiny soft chutes; each a second or two) ----
 
 TEST(RegimeRuns, WellBelowTheThresholdArrestsAndEndsItsStage) {
-  const std::string dir = testing::temp_dir("regime-below");
-  const std::string scene = testing::write_scene(dir, "below", testing::tiny_chute(4.0, R"(
-[regime]
-window = 20.0
-[[stage]]
-name = "settle"
-theta_deg = 15.0
-duration = 200.0
-until = "arrested"
-[[stage]]
-name = "measure"
-theta_deg = 15.0
-duration = 5.0
-measure = true
-)"));
-  ASSERT_EQ(testing::run_chutelab("run " + scene + " -o " + dir + "/run -q -j 1"), 0);
-  const auto s = testing::read_json(dir + "/run/summary.json");
+  // The shared static pile (measure_runs.hpp): θ = 15°, a 200-unit stage until "arrested".
+  const std::string run = testing::static_pile_run();
+  ASSERT_FALSE(run.empty()) << "the shared static-pile run failed";
+  const auto s = testing::read_json(run + "/summary.json");
   EXPECT_EQ(s["stages"][0]["ended_by"], "arrested");
   EXPECT_LT(s["time"].get<double>(), 100.0);  // the judge ended the 200-unit stage early
   EXPECT_EQ(s["regime"], "arrested");
@@ -166,7 +153,9 @@ TEST(TimeSeries, CsvColumnsAndCheckpointRoundTrip) {
   s0.stage = "erase, fast";  // a name that needs quoting in CSV
   ts.stage_begin(s0);
   ts.observe(s0);
-  f.contacts = {ContactRecord{}};
+  ContactRecord c{};
+  c.n = c.ft = c.point = Vec3::Zero();  // Eigen's vectors start uninitialised even in ContactRecord{}
+  f.contacts = {c};
   f.contacts[0].i = 1;
   f.contacts[0].j = 0;
   f.contacts[0].sliding = 1;
