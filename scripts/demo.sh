@@ -4,7 +4,8 @@
 # Extra arguments go to `chutelab demo` (e.g. --out DIR, --no-render, another demo file).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$here/scripts/setup.sh" "$here/build"
+# The program only: the test suite (scripts/test.sh builds it) is not needed for the pictures.
+CHUTELAB_TARGET=chutelab bash "$here/scripts/setup.sh" "$here/build"
 cd "$here"
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"  # shared machines: no spinning threads
 out=()

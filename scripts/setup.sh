@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ChuteLab needs (only those missing), then configures and
 # builds in Release. Sourced by demo.sh and test.sh; usable alone: bash scripts/setup.sh [BUILD_DIR] [cmake args...]
+# CHUTELAB_TARGET=chutelab builds the program only (demo.sh); unset, everything (test.sh: the tests too).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"; shift || true
@@ -28,4 +29,4 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j"$(nproc)"
+cmake --build "$build" -j"$(nproc)" ${CHUTELAB_TARGET:+--target "$CHUTELAB_TARGET"}

@@ -15,7 +15,7 @@ struct KeySpec {
   double min = 0, max = 0;  // allowed closed range (numbers and integers)
   std::string unit;
   std::string doc;
-  std::vector<std::string> choices;  // for strings with a fixed set of values
+  std::vector<std::string> choices = {};  // for strings with a fixed set of values (= {}: rows may leave it out)
   bool min_open = false;             // range excludes min itself
 };
 

@@ -54,7 +54,9 @@ TEST(SteadyTrend, ExponentialApproachIsNotSteadyBeforeThreeTimeConstants) {
       ASSERT_TRUE(std::isfinite(t)) << "a = " << a << ", seed " << seed;
       // Never before 3 time constants for the large steps; for the small step (10 %) never
       // before the remaining distance e^{-t/τ}·|a| is below the tolerance.
-      if (std::fabs(a) >= 0.3) EXPECT_GE(t, 3.0 * tau) << "a = " << a << ", seed " << seed;
+      if (std::fabs(a) >= 0.3) {
+        EXPECT_GE(t, 3.0 * tau) << "a = " << a << ", seed " << seed;
+      }
       EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << "a = " << a << ", seed " << seed << ", t = " << t;
       // ... and it does stop, within about 5 time constants.
       EXPECT_LE(t, 5.0 * tau) << "a = " << a;
@@ -194,9 +196,10 @@ TEST(AdaptiveRun, AFlowRelaxesThenMeasuresToTheTolerance) {
   EXPECT_NEAR(5.0 + relax["time"].get<double>() + measure["time"].get<double>(), s["time"].get<double>(), 0.01);
   // Converged: every depth average's relative error at the tolerance (over the whole measuring
   // window, which is what the summary reports unless it averaged from a steady onset).
-  if (!s["averaging_window"]["from_steady_onset"].get<bool>())
+  if (!s["averaging_window"]["from_steady_onset"].get<bool>()) {
     for (const char* k : {"phi", "vx", "T", "Zc", "chi"})
       EXPECT_LE(s["averages_err"][k].get<double>() / std::fabs(s["averages"][k].get<double>()), 0.2 + 1e-9) << k;
+  }
 }
 
 TEST(AdaptiveRun, APileBelowThresholdEndsAsArrested) {

@@ -125,7 +125,9 @@ BisectRun run_bisections(const SweepSpec& s, const ExecOptions& o, std::size_t j
   std::vector<Unit> units;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     r.brackets.emplace_back(b.from, b.to, b.width);
-    units.push_back({i});
+    Unit u;
+    u.point = i;
+    units.push_back(std::move(u));
   }
   ProcessPool pool(r.runs, o, jobs);
   std::map<std::size_t, std::size_t> unit_of;  // run index → unit
