@@ -256,14 +256,18 @@ TEST(ProfileObserver, AveragesOnlyMeasuringSamplesAndSurvivesACheckpoint) {
   const auto va = flatten(a.value), vb = flatten(b.value);
   ASSERT_EQ(va.size(), vb.size());
   for (std::size_t q = 0; q < va.size(); ++q) {
-    if (std::isfinite(va[q]) || std::isfinite(vb[q])) EXPECT_EQ(va[q], vb[q]) << q;
+    if (std::isfinite(va[q]) || std::isfinite(vb[q])) {
+      EXPECT_EQ(va[q], vb[q]) << q;
+    }
   }
   // Mean factor over t = 3..19 is 1 + 0.1 × 11 = 2.1.
   EXPECT_NEAR(a.value.prof.vx[1], 2.1 * 1.5, 1e-12);
   const auto ea = flatten(a.error), eb = flatten(b.error);
   ASSERT_EQ(ea.size(), eb.size());
   for (std::size_t q = 0; q < ea.size(); ++q) {
-    if (std::isfinite(ea[q]) || std::isfinite(eb[q])) EXPECT_EQ(ea[q], eb[q]) << q;
+    if (std::isfinite(ea[q]) || std::isfinite(eb[q])) {
+      EXPECT_EQ(ea[q], eb[q]) << q;
+    }
   }
 }
 
