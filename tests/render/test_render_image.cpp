@@ -176,8 +176,9 @@ TEST_F(RenderImage, ArrowsStayOffTheGrainsEvenInATinyBox) {
       EXPECT_TRUE(p[0] - rp >= g[0] - 1 && p[0] + rp <= g[2] + 1 && p[1] - rp >= g[1] - 1 && p[1] + rp <= g[3] + 1)
           << "grain " << i << " outside the box the arrows avoid";
     }
-    if (c.color == ColorBy::Sliding)  // the legend's box: x from 75.5 %, y from 30 % to 50 % of the picture
+    if (c.color == ColorBy::Sliding) {  // the legend's box: x from 75.5 %, y from 30 % to 50 % of the picture
       EXPECT_FALSE(overlaps(a, 0.755 * o.width, 0.30 * o.height, o.width, 0.50 * o.height)) << "arrows over the legend";
+    }
     if (const char* keep = std::getenv("CHUTELAB_TEST_KEEP"))
       write_png(img, std::string(keep) + "/arrows_" + std::to_string(int(c.lx)) + "x" + std::to_string(int(c.h)) + ".png");
     // The flow arrow's colour is there, inside the arrows' box.
