@@ -79,7 +79,7 @@ set_source_files_properties(src/run/install_paths.cpp PROPERTIES
 chutelab_layer(engine engine chutelab_model OpenMP::OpenMP_CXX)
 chutelab_layer(chute chute chutelab_engine)
 chutelab_layer(measure measure chutelab_engine nlohmann_json::nlohmann_json)
-chutelab_layer(io io chutelab_measure tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
+chutelab_layer(io io chutelab_measure chutelab_chute tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(chutelab_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 # Fuzzing build: the layers below the drawing and one executable per target, nothing else.

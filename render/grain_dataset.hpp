@@ -9,7 +9,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 
 class vtkDataObject;
 

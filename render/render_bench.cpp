@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "chute/incline.hpp"
 #include "grain_dataset.hpp"
 #include "grain_renderer.hpp"
 #include "image.hpp"
@@ -46,7 +47,7 @@ struct BenchState {
   std::vector<ContactRecord> contacts;
   EnergyTally energy;
   Snapshot snapshot() const {
-    return Snapshot{g, box, model, 123.4, 1234000, 24.0, "bench", true, &contacts, energy, 0.0, 0.5};
+    return Snapshot{{g, box, model, 123.4, 1234000, incline_gravity(24.0), &contacts, energy, 0.0}, 24.0, 0.5, "bench", true};
   }
 };
 

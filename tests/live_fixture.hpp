@@ -3,6 +3,7 @@
 // lesson server's and the panel lesson's tests continue it from its final state.
 #include <memory>
 
+#include "chute/incline.hpp"
 #include "measure_runs.hpp"
 #include "run/configure.hpp"
 #include "run/observers.hpp"
@@ -13,7 +14,10 @@ struct SteadyFlow {
   Scene scene;
   ChuteConfig cfg;
   std::unique_ptr<Engine> engine;
+  double z_base = 0.0;
   ProfileOptions po;
+  // The engine's view at θ = 28° on its base, in a measuring stage.
+  Snapshot measuring() const { return Snapshot{engine->view(), 28.0, z_base, "measure", true}; }
 };
 
 // The shared steady flow at θ = 28°, continued from its final state (no engine when the run failed).
@@ -25,7 +29,8 @@ inline SteadyFlow steady_flow() {
   f.cfg = chute_config(f.scene);
   InitialState init = prepare_initial_state(f.scene, f.cfg, 1, [](const std::string&) {});
   f.engine = make_engine(init, f.cfg, 1);
-  f.engine->set_theta(28.0);
+  tilt(*f.engine, 28.0);
+  f.z_base = init.z_base;
   f.po = profile_options(f.scene, f.cfg, 1);
   return f;
 }

@@ -16,7 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/snapshot.hpp"
+#include "chute/incline.hpp"
+#include "measure/snapshot.hpp"
 #include "tiny_chute.hpp"
 
 namespace chute::testing {
@@ -34,8 +35,8 @@ struct SnapFixture {
   }
   Snapshot snap(bool with_contacts = false, double t = 0.0, bool measuring = true, double z_base = 0.0,
                 double theta = 0.0) const {
-    return Snapshot{g, box, model, t, 0, theta, "measure", measuring,
-                    with_contacts ? &contacts : nullptr, energy, 0.0, z_base};
+    return Snapshot{{g, box, model, t, 0, incline_gravity(theta), with_contacts ? &contacts : nullptr, energy, 0.0},
+                    theta, z_base, "measure", measuring};
   }
 };
 

@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/snapshot.hpp"
+#include "chute/incline.hpp"
+#include "measure/snapshot.hpp"
 
 namespace chute::testing {
 
@@ -18,7 +19,8 @@ struct ConstructedState {
   std::int64_t step = 125000;
 
   Snapshot snapshot() const {
-    return Snapshot{grains, box, model, time, step, theta_deg, "test", true, &contacts, energy, 0.0, z_base};
+    return Snapshot{{grains, box, model, time, step, incline_gravity(theta_deg), &contacts, energy, 0.0},
+                    theta_deg, z_base, "test", true};
   }
   std::size_t add(double x, double y, double z, double r, bool fixed) {
     return grains.add(Vec3(x, y, z), r, 1.9, fixed);

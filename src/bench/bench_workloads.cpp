@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "chute/base_builder.hpp"
+#include "chute/incline.hpp"
 #include "io/lammps_data.hpp"
 #include "io/scene.hpp"
 
@@ -197,7 +198,7 @@ std::string prepare_workload_state(const BenchWorkload& w, const std::vector<Ben
     m.dt /= sf;       // same steps per contact
     if (!e) e = std::make_unique<Engine>(std::move(grains), cfg.box, m, eo);
     else e->set_model(m);
-    e->set_theta(w.theta_deg);
+    tilt(*e, w.theta_deg);
     const auto steps = static_cast<std::int64_t>(std::llround(st.duration / m.dt));
     const std::int64_t chunk = std::max<std::int64_t>(1, steps / 10);
     for (std::int64_t done = 0; done < steps; done += chunk) {

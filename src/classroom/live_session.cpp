@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "chute/incline.hpp"
 #include "io/run_folder.hpp"
 
 namespace chute {
@@ -81,6 +82,7 @@ LiveSession::LiveSession(Engine& e, LiveOptions opt, FrameRenderer render, Layer
     : e_(&e), opt_(std::move(opt)), render_(std::move(render)), est_(std::move(est)),
       reset_(std::move(reset)), lesson_(est_, paradox, 1500), rolling_(est_, opt_.window),
       chart_(est_, opt_.chart_frames) {
+  theta_deg_ = opt_.theta_deg;
   if (!opt_.replay.empty()) script_ = read_command_log(opt_.replay);
 }
 
@@ -112,12 +114,13 @@ bool LiveSession::apply(const std::string& raw, const std::string& source) {
 
 void LiveSession::execute(const LiveCommand& c) {
   ModelParams p = e_->model();
-  const auto changed = [&] { lesson_.change(e_->time(), e_->model().mu, e_->theta_deg(), e_->model().e_n); };
+  const auto changed = [&] { lesson_.change(e_->time(), e_->model().mu, theta_deg_, e_->model().e_n); };
   switch (c.kind) {
     case LiveCommand::SetMu: p.mu = c.value; e_->set_model(p); changed(); echo("mu = " + std::to_string(p.mu)); break;
     case LiveCommand::SetEn: p.e_n = c.value; e_->set_model(p); changed(); echo("e_n = " + std::to_string(p.e_n)); break;
     case LiveCommand::SetTheta:
-      e_->set_theta(c.value);
+      tilt(*e_, c.value);
+      theta_deg_ = c.value;
       changed();
       echo("theta = " + std::to_string(c.value) + " deg");
       break;
@@ -129,7 +132,7 @@ void LiveSession::execute(const LiveCommand& c) {
     case LiveCommand::Snapshot: {
       e_->advance_recording();
       const std::string png = opt_.dir + "/snapshot_" + std::to_string(++snapshots_) + ".png";
-      const std::string bytes = render_ ? render_(e_->snapshot("live"), opt_.color) : std::string();
+      const std::string bytes = render_ ? render_(snapshot(), opt_.color) : std::string();
       if (!bytes.empty()) write_text_atomic(png, bytes);
       echo("snapshot " + png);
       break;
@@ -141,6 +144,7 @@ void LiveSession::execute(const LiveCommand& c) {
       }
       owned_ = reset_(*e_);
       e_ = owned_.get();
+      theta_deg_ = opt_.theta_deg;
       changed();
       echo("reset: the flow is back at its start, mu = " + std::to_string(e_->model().mu));
       frame();
@@ -151,6 +155,8 @@ void LiveSession::execute(const LiveCommand& c) {
     case LiveCommand::Help: echo(live_help()); break;
   }
 }
+
+Snapshot LiveSession::snapshot() const { return Snapshot{e_->view(), theta_deg_, opt_.z_base, "live", false}; }
 
 double LiveSession::step_rate() const { return run_wall_s_ > 0 ? double(run_steps_) / run_wall_s_ : 0.0; }
 
@@ -205,7 +211,7 @@ void LiveSession::write_static_page(const Snapshot& s, const LayerAverages& a, c
 
 void LiveSession::frame() {
   e_->advance_recording();
-  const Snapshot s = e_->snapshot("live");
+  const Snapshot s = snapshot();
   const LayerAverages now = est_.instant(s);
   window_.push_back(now);
   while (window_.size() > opt_.window) window_.pop_front();
@@ -224,7 +230,7 @@ void LiveSession::frame() {
 
 void LiveSession::start() {
   if (opt_.read_stdin) echo("live: " + live_help());  // a panel lesson says it once for all
-  lesson_.change(e_->time(), e_->model().mu, e_->theta_deg(), e_->model().e_n);
+  lesson_.change(e_->time(), e_->model().mu, theta_deg_, e_->model().e_n);
   frame();
 }
 

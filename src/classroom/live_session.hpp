@@ -47,6 +47,8 @@ using EngineReset = std::function<std::unique_ptr<Engine>(const Engine& now)>;
 
 struct LiveOptions {
   std::string dir;
+  double theta_deg = 0.0;       // the chute's inclination at the start (and after a reset)
+  double z_base = 0.0;          // base surface height (z = 0 of profiles)
   double frame_interval = 1.0;  // simulated time between frames
   double duration = 0.0;        // stop after this simulated time (0 = until quit)
   std::size_t window = 20;      // frames in the rolling averages
@@ -78,6 +80,8 @@ class LiveSession {
   CommandInbox& inbox() { return inbox_; }
   const LiveView& view() const { return view_; }
   const Engine& engine() const { return *e_; }
+  // What the session's measurements read: the engine's view, the chute's inclination and base.
+  Snapshot snapshot() const;
   // Steps per wall second over the session's running (unpaused) time, frames included.
   double step_rate() const;
 
@@ -97,6 +101,7 @@ class LiveSession {
 
   Engine* e_;                     // the engine now running
   std::unique_ptr<Engine> owned_; // after a reset: the engine back at the lesson's start
+  double theta_deg_ = 0.0;        // the chute's inclination now
   LiveOptions opt_;
   FrameRenderer render_;
   LayerEstimator est_;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "chute/incline.hpp"
 #include "classroom/demo_file.hpp"
 #include "io/run_folder.hpp"
 #include "run/configure.hpp"
@@ -30,18 +31,17 @@ LayerEstimator layer_estimator(const Scene& scene, const ChuteConfig& cfg) {
 
 // The reset: a new engine from the state at the lesson's start, with the scene's parameters,
 // its clock, step count and energy tallies carried on (the charts and commands.log stay in order).
+// (The session goes back to the lesson's inclination with it: LiveOptions::theta_deg.)
 EngineReset engine_reset(const Engine& start, const ChuteConfig& cfg, int threads, double theta_deg) {
   auto s0 = std::make_shared<EngineState>(start.state());
-  const double z_base = start.z_base();
-  return [s0, cfg, threads, theta_deg, z_base](const Engine& now) {
+  return [s0, cfg, threads, theta_deg](const Engine& now) {
     InitialState init;
     init.state = std::make_unique<EngineState>(*s0);
     init.state->time = now.time();
     init.state->step = now.step();
     init.state->energy = now.energy();
-    init.z_base = z_base;
     std::unique_ptr<Engine> e = make_engine(init, cfg, threads);
-    e->set_theta(theta_deg);
+    tilt(*e, theta_deg);
     return e;
   };
 }
@@ -72,12 +72,14 @@ std::unique_ptr<LiveSession> lesson_session(Run& run, const LiveArgs& a, LiveOpt
   const Scene& scene = run.scene();
   // Start from a flowing state: a short erase stage at the scene's erase angle.
   if (!run.continues_state() && a.settle > 0) {
-    e.set_theta(scene.stage_count() == 0 ? scene.num("protocol.erase_theta_deg") : 40.0);
+    tilt(e, scene.stage_count() == 0 ? scene.num("protocol.erase_theta_deg") : 40.0);
     std::printf("starting the flow%s%s (%.1f time units) ...\n", lo.name.empty() ? "" : " of ", lo.name.c_str(), a.settle);
     e.advance(std::llround(a.settle / run.config().model.dt));
   }
   const double theta = scene.num("flow.theta_deg");
-  e.set_theta(theta);
+  tilt(e, theta);
+  lo.theta_deg = theta;
+  lo.z_base = run.record().z_base;
   lo.dir = run.dir();
   lo.frame_interval = a.frame_interval;
   lo.duration = a.duration;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "chute/base_builder.hpp"
+#include "chute/incline.hpp"
 #include "cli/commands.hpp"
 #include "io/h5file.hpp"
 #include "io/lammps_data.hpp"
@@ -39,7 +40,7 @@ Grains read_h5_grains(const std::string& in, Box* box, std::string* what) {
       *box = meta.box;
       char buf[160];
       std::snprintf(buf, sizeof buf, "state at t = %.9g, step %lld, theta = %.6g deg", s.time,
-                    static_cast<long long>(s.step), s.theta_deg);
+                    static_cast<long long>(s.step), meta.theta_deg);
       *what = buf;
       return std::move(s.grains);
     }
@@ -84,9 +85,9 @@ int data_to_h5(const ConvertArgs& a) {
   const std::size_t n = d.grains.size(), nf = d.grains.count_fixed();
   const double z_base = nf ? base_surface_height(d.grains, cfg.box) : 0.0;
   Engine e(std::move(d.grains), cfg.box, cfg.model, eo);
-  e.set_theta(scene.num("flow.theta_deg"));
-  e.set_z_base(z_base);
-  write_state_atomic(a.out, e.state(), StateMeta{cfg.box, z_base, scene.resolved_toml()});
+  const double theta = scene.num("flow.theta_deg");
+  tilt(e, theta);
+  write_state_atomic(a.out, e.state(), StateMeta{cfg.box, theta, z_base, scene.resolved_toml()});
   std::printf("%s -> %s: %zu grains (%zu frozen), box %.6g x %.6g, z_base = %.6g\n", a.in.c_str(),
               a.out.c_str(), n, nf, cfg.box.lx, cfg.box.ly, z_base);
   return 0;

@@ -1,6 +1,9 @@
 #include "engine/engine.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -22,7 +25,49 @@ struct Engine::Workspace {
   std::unique_ptr<StepFlag[]> halo_flags;  // per thread: the last step whose halo is written
   int n_flags = 0;
   std::unique_ptr<StepBarrier> step_barrier = std::make_unique<StepBarrier>();
+  std::unique_ptr<StepProfile> profile;  // when CHUTELAB_STEP_PROFILE is set
 };
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+double thread_cpu_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+bool profile_asked() {
+  const char* v = std::getenv("CHUTELAB_STEP_PROFILE");
+  return v && *v && std::string(v) != "0";
+}
+
+// One thread's clock in the step loop: adds the wall time since the last lap to a phase, and
+// the thread CPU time of the work phases (a no-op unless profiling).
+class Laps {
+ public:
+  explicit Laps(StepProfile::Thread* p) : p_(p) {
+    if (p_) last_ = Clock::now();
+  }
+  void lap(double StepProfile::Thread::*phase) {
+    if (!p_) return;
+    const auto now = Clock::now();
+    p_->*phase += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  void cpu_begin() {
+    if (p_) cpu0_ = thread_cpu_s();
+  }
+  void cpu_end(double StepProfile::Thread::*phase) {
+    if (p_) p_->*phase += thread_cpu_s() - cpu0_;
+  }
+  StepProfile::Thread* get() const { return p_; }
+
+ private:
+  StepProfile::Thread* p_;
+  Clock::time_point last_;
+  double cpu0_ = 0;
+};
+}  // namespace
 
 Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
@@ -56,8 +101,7 @@ Engine::Engine(Grains grains, Box box, ModelParams model, EngineOptions opt)
   opt_.neighbor.threads = opt_.threads;
   nb_ = NeighborBuilder(opt_.neighbor);
   list_.history_size = p_.history_size();
-  grav_ = Vec3::Zero();
-  set_theta(0.0);
+  if (profile_asked()) ws_->profile = std::make_unique<StepProfile>();
   nb_.build(g_, box_, list_);
   evaluate_setup();
 }
@@ -70,21 +114,13 @@ Engine::Engine(EngineState s, Box box, ModelParams model, EngineOptions opt)
   nb_.restore(std::move(s.x_at_build), s.builds);
   drift_bound_ = nb_.max_displacement(g_);  // an upper bound that decides exactly as before
   list_.set_history_size(p_.history_size());
-  // The saved forces already include the saved angle's gravity: set it without touching them.
-  theta_ = s.theta_deg;
-  const double t = theta_ * M_PI / 180.0;
-  grav_ = Vec3(std::sin(t), 0.0, -std::cos(t));
+  grav_ = s.gravity;  // the saved forces include it already: set without touching them
+  if (profile_asked()) ws_->profile = std::make_unique<StepProfile>();
 }
 
 void Engine::set_model(const ModelParams& p) {
   p_ = p;
   list_.set_history_size(p_.history_size());
-}
-
-void Engine::set_theta(double deg) {
-  theta_ = deg;
-  const double t = deg * M_PI / 180.0;
-  set_gravity(Vec3(std::sin(t), 0.0, -std::cos(t)));
 }
 
 void Engine::set_gravity(const Vec3& g) {
@@ -129,12 +165,13 @@ void Engine::evaluate_setup() {
 // half kick of the last step, the first half kick and the drift of the next, gravity's work
 // (m g · Δx over the drift) and the fastest speed. Grains move at most that speed times dt per
 // step, so the exact rebuild test (some grain moved more than skin/2 since the last build) is
-// only needed once the sum of those bounds exceeds skin/2. Steps between two rebuilds run in
-// one parallel region. Per step, each thread evaluates its pairs (those reaching into the next
-// thread's grains first, then it hands that halo over), moves the grains no other thread's
-// pairs reach, waits for the lower thread's halo, moves the rest, and meets the others at one
-// barrier (plus one when the exact rebuild test runs). Results do not depend on how steps are
-// split into calls.
+// only needed once the sum of those bounds exceeds skin/2. A call's steps run in one parallel
+// team, rebuilds included (a team that wakes once per call, not once per rebuild). Per step,
+// each thread evaluates its pairs (those reaching into the next thread's grains first, then it
+// hands that halo over), moves the grains no other thread's pairs reach, waits for the lower
+// thread's halo, moves the rest, and meets the others at one barrier (plus one when the exact
+// rebuild test runs, and a few inside a rebuild). Results do not depend on how steps are split
+// into calls.
 // Relative margin below skin/2 at which the displacement bound asks for the exact rebuild
 // test: far above the rounding of either sum (~1e-10 relative over 1e5 steps).
 constexpr double kBoundMargin = 1e-6;
@@ -149,192 +186,306 @@ enum class Kick {
 // thread's halo, or all.
 enum class Share { Own, Halo, All };
 
+// One call's steps: the pieces every thread runs, and the order they run in.
 template <class L>
-void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
-  const std::size_t n = g_.size();
-  const double dt = p_.dt, half = 0.5 * dt;
-  const int nthreads = opt_.threads;
-  ForceBuffers& buf = ws_->buf;
-  std::vector<StepSlot>& slots = ws_->slots;
+class Engine::StepLoop {
+ public:
+  StepLoop(Engine& e, const L& law, std::int64_t nsteps, bool record_last)
+      : e_(e), law_(law), ws_(*e.ws_), buf_(ws_.buf), nsteps_(nsteps), record_last_(record_last),
+        nthreads_(e.opt_.threads), dt_(e.p_.dt), bound_limit_(0.5 * e.nb_.options().skin * (1.0 - kBoundMargin)) {
+    // Two slots per thread, by step parity: a thread may write the next step's results while
+    // another still reads this step's.
+    if (static_cast<int>(ws_.slots.size()) < 2 * nthreads_) ws_.slots.resize(2 * nthreads_);
+    if (ws_.n_flags < nthreads_) {
+      ws_.halo_flags = std::make_unique<StepFlag[]>(nthreads_);
+      ws_.n_flags = nthreads_;
+    }
+    prof_ = ws_.profile.get();
+    if (prof_ && static_cast<int>(prof_->threads.size()) < nthreads_) prof_->threads.resize(nthreads_);
+  }
+
+  void run();
+
+ private:
+  StepSlot& slot(int t, std::int64_t step) { return ws_.slots[2 * t + (step & 1)]; }
+  void update(std::size_t b, std::size_t end, Kick kick, bool halo, StepSlot& sl, bool first);
+  void update_own(int t, Kick kick, StepSlot& sl, bool halo, Share part);
+  bool after_drift(double& bound, std::int64_t step);
+  void add_gravity_work(std::int64_t step);
+  void prepare();
+  bool rebuild_in_team(int t, Laps& laps);
+  bool whole(Kick kick);
+  void team(std::int64_t& s, bool& rebuild);
+  bool thread_step(int t, std::int64_t& sl, double& bound, Laps& laps);
+
+  Engine& e_;
+  const L& law_;
+  Workspace& ws_;
+  ForceBuffers& buf_;
+  const std::int64_t nsteps_;
+  const bool record_last_;
+  const int nthreads_;
+  const double dt_, bound_limit_;
+  StepProfile* prof_ = nullptr;
+};
+
+// Grains [b, end) get `kick`; `halo`: first add the threads' halo forces (several threads);
+// `first`: the thread's first range of this step (else its results add to the slot's).
+template <class L>
+void Engine::StepLoop<L>::update(std::size_t b, std::size_t end, Kick kick, bool halo, StepSlot& sl, bool first) {
+  Grains& g = e_.g_;
+  Vec3* X = g.x.data();
+  Vec3* V = g.v.data();
+  Vec3* W = g.w.data();
+  Vec3* F = g.f.data();
+  Vec3* TQ = g.t.data();
+  const double* M = g.m.data();
+  const double* IM = g.inv_m.data();
+  const double* II = g.inv_I.data();
+  const std::uint8_t* FIX = g.fixed.data();
+  const double dt = dt_, half = 0.5 * dt;
+  double gw = 0.0, vmax2 = 0.0;
+  // The kernel adds contacts straight into g.f / g.t: once a drift has used the forces,
+  // they are reset here to gravity and zero (the kernel then skips that pass). After a lone
+  // second half kick (Kick::Last) they stay: a call ends there, and set_gravity, views and
+  // checkpoints read them.
+  const bool reset = kick != Kick::Last;
+  if (halo) force_halo_add(g, nthreads_, buf_, b, end);
+  const Vec3 grav = e_.grav_;
+  for (std::size_t i = b; i < end; ++i) {
+    if (FIX[i]) {
+      if (reset) F[i] = TQ[i] = Vec3::Zero();
+      continue;
+    }
+    const Vec3 dv = half * IM[i] * F[i], dw = half * II[i] * TQ[i];
+    if (reset) {
+      F[i] = M[i] * grav;
+      TQ[i] = Vec3::Zero();
+    }
+    if (kick != Kick::First) {
+      V[i] += dv;
+      W[i] += dw;
+    }
+    if (kick == Kick::Last) continue;
+    V[i] += dv;
+    W[i] += dw;
+    const Vec3 dx = dt * V[i];
+    X[i] += dx;
+    gw += M[i] * grav.dot(dx);
+    vmax2 = std::max(vmax2, V[i].squaredNorm());
+  }
+  sl.gw = first ? gw : sl.gw + gw;
+  sl.vmax2 = first ? vmax2 : std::max(sl.vmax2, vmax2);
+}
+
+// A thread's grains in the order the step loop updates them: first those no other thread's
+// pairs reach (right after its own evaluation, no waiting), then, once all have met, those
+// in a lower thread's halo. The same order everywhere keeps the sums independent of where a
+// call begins or ends.
+template <class L>
+void Engine::StepLoop<L>::update_own(int t, Kick kick, StepSlot& sl, bool halo, Share part) {
+  const ThreadScratch& S = buf_.th[t];
+  if (part != Share::Halo) update(S.shared, S.end, kick, false, sl, true);
+  if (part != Share::Own) update(S.begin, S.shared, kick, halo, sl, false);
+}
+
+// After a drift: the rebuild decision, the same in every thread. `bound` is that thread's copy
+// of drift_bound_. The bound is summed in floating point, the displacements too: the exact
+// test runs a little before the bound reaches skin/2, so rounding can never skip a rebuild
+// that the exact test would make (the decision then equals the exact test, whatever the
+// bound's history: after a restart, or with steps split into calls differently).
+template <class L>
+bool Engine::StepLoop<L>::after_drift(double& bound, std::int64_t step) {
+  double vmax2 = 0.0;
+  for (int t = 0; t < nthreads_; ++t) vmax2 = std::max(vmax2, slot(t, step).vmax2);
+  bound += std::sqrt(vmax2) * dt_;
+  return bound > bound_limit_;
+}
+
+template <class L>
+void Engine::StepLoop<L>::add_gravity_work(std::int64_t step) {  // threads in order
+  for (int t = 0; t < nthreads_; ++t) e_.tally_.gravity_work += slot(t, step).gw;
+}
+
+// The split among threads, from the list and the positions it was built at.
+template <class L>
+void Engine::StepLoop<L>::prepare() {
+  const auto& xb = e_.nb_.x_at_build();
+  force_prepare(e_.g_, e_.list_, e_.box_, nthreads_, buf_, xb.size() == e_.g_.size() ? xb.data() : nullptr);
+}
+
+// The rebuild and the new split by the running team (every thread calls it): the same list and
+// split as NeighborBuilder::build and prepare() give. False when the build failed (the caller
+// rethrows its error once the team has ended).
+template <class L>
+bool Engine::StepLoop<L>::rebuild_in_team(int t, Laps& laps) {
+  StepBarrier& barrier = *ws_.step_barrier;
+  const TeamMeet meet = [&barrier] { barrier.wait(); };
+  if (!e_.nb_.build_in_team(t, e_.g_, e_.box_, e_.list_, meet)) return false;
+  const Grains& g = e_.g_;
+  if (t == 0) prepare_size(g, e_.list_, nthreads_, buf_);
+  barrier.wait();
+  prepare_rows(t, nthreads_, g, e_.list_, e_.box_, buf_, e_.nb_.x_at_build().data());
+  barrier.wait();
+  if (t == 0) prepare_split(g.size(), nthreads_, buf_);
+  barrier.wait();
+  prepare_reach(t, e_.list_, buf_);
+  barrier.wait();
+  prepare_shared(t, buf_);
+  laps.lap(&StepProfile::Thread::rebuild);
+  return true;
+}
+
+// One update of every grain, in its own parallel region, with the rebuild decision.
+template <class L>
+bool Engine::StepLoop<L>::whole(Kick kick) {
+#pragma omp parallel num_threads(nthreads_)
+  {
+    const int t = omp_get_thread_num();
+    StepSlot& sl = slot(t, 0);
+    update_own(t, kick, sl, false, Share::All);
+    sl.moved = kick != Kick::Last && e_.nb_.moved_past_half_skin(e_.g_, buf_.th[t].begin, buf_.th[t].end);
+  }
+  if (kick == Kick::Last) return false;
+  add_gravity_work(0);
+  bool any = false;
+  for (int t = 0; t < nthreads_; ++t) any |= slot(t, 0).moved != 0;
+  return after_drift(e_.drift_bound_, 0) && any;
+}
+
+// Thread t's step sl + 1: forces, its grains' update, the step's end; then the rebuild test and,
+// when it asks for one before the call's last plain step, the rebuild by the team. False when
+// the team's steps end here (the call's end, a record step next, or a failed rebuild).
+template <class L>
+bool Engine::StepLoop<L>::thread_step(int t, std::int64_t& sl, double& bound, Laps& laps) {
+  StepFlag* halo_flags = ws_.halo_flags.get();
+  StepBarrier& barrier = *ws_.step_barrier;
+  const std::int64_t stop_at = record_last_ ? nsteps_ - 1 : nsteps_;
+  laps.cpu_begin();
+  force_thread<L, false, true>(e_.g_, e_.box_, e_.list_, law_, e_.grav_, dt_, buf_, t, /*preset=*/true,
+                               [&] { halo_flags[t].publish(sl + 1); });
+  laps.cpu_end(&StepProfile::Thread::cpu_force);
+  laps.lap(&StepProfile::Thread::force);
+  ++sl;
+  const Kick kick = sl < nsteps_ ? Kick::Between : Kick::Last;
+  StepSlot& mine = slot(t, sl);
+  mine.tally = buf_.th[t].tally;
+  laps.cpu_begin();
+  update_own(t, kick, mine, false, Share::Own);  // the grains only this thread's pairs reach
+  laps.cpu_end(&StepProfile::Thread::cpu_update);
+  laps.lap(&StepProfile::Thread::update);
+  // The grains in a lower thread's halo, once that thread has written it (and reads them no
+  // more this step).
+  for (int u = 0; u < t; ++u)
+    if (buf_.th[u].hi > buf_.th[t].begin) halo_flags[u].wait_for(sl);
+  laps.lap(&StepProfile::Thread::halo_wait);
+  update_own(t, kick, mine, nthreads_ > 1, Share::Halo);
+  laps.lap(&StepProfile::Thread::update);
+  barrier.wait();
+  if (t == 0) {
+    for (int u = 0; u < nthreads_; ++u) add_dissipation(e_.tally_, slot(u, sl).tally);
+    ++e_.step_;
+    e_.time_ += dt_;
+  }
+  if (laps.get()) ++laps.get()->steps;
+  bool again = false;
+  if (kick == Kick::Between) {
+    if (t == 0) add_gravity_work(sl);
+    if (after_drift(bound, sl)) {
+      mine.moved = e_.nb_.moved_past_half_skin(e_.g_, buf_.th[t].begin, buf_.th[t].end);
+      barrier.wait();
+      for (int k = 0; k < nthreads_; ++k) again |= slot(k, sl).moved != 0;
+    }
+  }
+  laps.lap(&StepProfile::Thread::barrier);
+  if (kick == Kick::Last || sl >= stop_at) return false;
+  if (again) {
+    if (!rebuild_in_team(t, laps)) return false;
+    bound = 0.0;
+    if (t == 0 && prof_) ++prof_->team_builds;
+  }
+  return true;
+}
+
+// Steps from s on in one parallel team, until the call's end, or a record step (then
+// `rebuild`: the rebuild test before it asked for one).
+template <class L>
+void Engine::StepLoop<L>::team(std::int64_t& s, bool& rebuild) {
+  const std::int64_t first = s;
+  std::int64_t s_end = s;
+  bool rebuild_end = false;
+  double bound_end = e_.drift_bound_;
+  StepFlag* halo_flags = ws_.halo_flags.get();
+  for (int t = 0; t < nthreads_; ++t) halo_flags[t].step.store(first, std::memory_order_relaxed);
+  ws_.step_barrier->reset(nthreads_);
+  if (prof_) ++prof_->teams;
+#pragma omp parallel num_threads(nthreads_)
+  {
+    const int t = omp_get_thread_num();
+    std::int64_t sl = first;
+    double bound = e_.drift_bound_;
+    Laps laps(prof_ ? &prof_->threads[t] : nullptr);
+    while (thread_step(t, sl, bound, laps)) {
+    }
+    if (t == 0) {
+      s_end = sl;
+      // The rebuild test of a step just before a record step (the only case left to the
+      // caller): it ran in every thread alike, so thread 0's copy of it says.
+      rebuild_end = sl < nsteps_ && bound > bound_limit_ && [&] {
+        bool any = false;
+        for (int k = 0; k < nthreads_; ++k) any |= slot(k, sl).moved != 0;
+        return any;
+      }();
+      bound_end = bound;
+    }
+  }
+  if (auto err = e_.nb_.take_error()) std::rethrow_exception(err);
+  s = s_end;
+  rebuild = rebuild_end;
+  e_.drift_bound_ = bound_end;
+}
+
+template <class L>
+void Engine::StepLoop<L>::run() {
   // The step loop's threads wait for one another by hand: a team smaller than asked for (inside
   // another parallel region, or under OMP_THREAD_LIMIT) would wait for ever.
   const bool nested = omp_get_active_level() >= omp_get_max_active_levels();
-  if (nthreads > 1 && (nested || omp_get_thread_limit() < nthreads))
-    throw std::runtime_error("the engine needs a team of " + std::to_string(nthreads) + " OpenMP threads, but " +
+  if (nthreads_ > 1 && (nested || omp_get_thread_limit() < nthreads_))
+    throw std::runtime_error("the engine needs a team of " + std::to_string(nthreads_) + " OpenMP threads, but " +
                              (nested ? std::string("it was called inside a parallel region that allows no nested team")
                                      : "OMP_THREAD_LIMIT is " + std::to_string(omp_get_thread_limit())));
-  const double half_skin = 0.5 * nb_.options().skin;
-  // Two slots per thread, by step parity: a thread may write the next step's results while
-  // another still reads this step's.
-  if (static_cast<int>(slots.size()) < 2 * nthreads) slots.resize(2 * nthreads);
-  auto slot = [&](int t, std::int64_t step) -> StepSlot& { return slots[2 * t + (step & 1)]; };
-
-  // Grains [b, e) get `kick` (enum Kick above); `halo`: first add the threads'
-  // halo forces (several threads); `first`: the thread's first range of this step (else its
-  // results add to the slot's).
-  auto update = [&](std::size_t b, std::size_t e, Kick kick, bool halo, StepSlot& sl, bool first) {
-    Vec3* X = g_.x.data();
-    Vec3* V = g_.v.data();
-    Vec3* W = g_.w.data();
-    Vec3* F = g_.f.data();
-    Vec3* TQ = g_.t.data();
-    const double* M = g_.m.data();
-    const double* IM = g_.inv_m.data();
-    const double* II = g_.inv_I.data();
-    const std::uint8_t* FIX = g_.fixed.data();
-    double gw = 0.0, vmax2 = 0.0;
-    // The kernel adds contacts straight into g.f / g.t: once a drift has used the forces,
-    // they are reset here to gravity and zero (the kernel then skips that pass). After a lone
-    // second half kick (Kick::Last) they stay: a call ends there, and set_gravity, snapshots and
-    // checkpoints read them.
-    const bool reset = kick != Kick::Last;
-    if (halo) force_halo_add(g_, nthreads, buf, b, e);
-    const Vec3 g = grav_;
-    for (std::size_t i = b; i < e; ++i) {
-      if (FIX[i]) {
-        if (reset) F[i] = TQ[i] = Vec3::Zero();
-        continue;
-      }
-      const Vec3 dv = half * IM[i] * F[i], dw = half * II[i] * TQ[i];
-      if (reset) {
-        F[i] = M[i] * g;
-        TQ[i] = Vec3::Zero();
-      }
-      if (kick != Kick::First) {
-        V[i] += dv;
-        W[i] += dw;
-      }
-      if (kick == Kick::Last) continue;
-      V[i] += dv;
-      W[i] += dw;
-      const Vec3 dx = dt * V[i];
-      X[i] += dx;
-      gw += M[i] * grav_.dot(dx);
-      vmax2 = std::max(vmax2, V[i].squaredNorm());
-    }
-    sl.gw = first ? gw : sl.gw + gw;
-    sl.vmax2 = first ? vmax2 : std::max(sl.vmax2, vmax2);
-  };
-  // A thread's grains in the order the step loop updates them: first those no other thread's
-  // pairs reach (right after its own evaluation, no waiting), then, once all have met, those
-  // in a lower thread's halo. The same order everywhere keeps the sums independent of where a
-  // call begins or ends.
-  auto update_own = [&](int t, Kick kick, StepSlot& sl, bool halo, Share part) {
-    const ThreadScratch& S = buf.th[t];
-    if (part != Share::Halo) update(S.shared, S.end, kick, false, sl, true);
-    if (part != Share::Own) update(S.begin, S.shared, kick, halo, sl, false);
-  };
-  auto moved = [&](std::size_t b, std::size_t e) { return nb_.moved_past_half_skin(g_, b, e); };
-  // After a drift: gravity's work (threads in order) and the rebuild decision, the same in
-  // every thread. `bound` is that thread's copy of drift_bound_.
-  // The bound is summed in floating point, the displacements too: the exact test runs a
-  // little before the bound reaches skin/2, so rounding can never skip a rebuild that the
-  // exact test would make (the decision then equals the exact test, whatever the bound's
-  // history: after a restart, or with steps split into calls differently).
-  const double bound_limit = half_skin * (1.0 - kBoundMargin);
-  auto after_drift = [&](double& bound, std::int64_t step) {
-    double vmax2 = 0.0;
-    for (int t = 0; t < nthreads; ++t) vmax2 = std::max(vmax2, slot(t, step).vmax2);
-    bound += std::sqrt(vmax2) * dt;
-    return bound > bound_limit;
-  };
-  auto add_gravity_work = [&](std::int64_t step) {
-    for (int t = 0; t < nthreads; ++t) tally_.gravity_work += slot(t, step).gw;
-  };
-  // The split among threads, from the list and the positions it was built at.
-  auto prepare = [&] { force_prepare(g_, list_, box_, nthreads, buf, nb_.x_at_build().size() == n ? nb_.x_at_build().data() : nullptr); };
-  auto whole = [&](Kick kick) {  // one update of every grain, with the rebuild decision
-#pragma omp parallel num_threads(nthreads)
-    {
-      const int t = omp_get_thread_num();
-      StepSlot& sl = slot(t, 0);
-      update_own(t, kick, sl, false, Share::All);
-      sl.moved = kick != Kick::Last && moved(buf.th[t].begin, buf.th[t].end);
-    }
-    if (kick == Kick::Last) return false;
-    add_gravity_work(0);
-    bool any = false;
-    for (int t = 0; t < nthreads; ++t) any |= slot(t, 0).moved != 0;
-    return after_drift(drift_bound_, 0) && any;
-  };
-
+  const auto t0 = Clock::now();
+  double inside = 0;
   prepare();
   bool rebuild = whole(Kick::First);
   std::int64_t s = 0;
-  while (s < nsteps) {
+  while (s < nsteps_) {
     if (rebuild) {
-      nb_.build(g_, box_, list_);
-      drift_bound_ = 0.0;
+      e_.nb_.build(e_.g_, e_.box_, e_.list_);
+      e_.drift_bound_ = 0.0;
       prepare();
     }
-    if (record_last && s == nsteps - 1) {  // a record step: plain evaluation with records
-      compute_forces<L, true>(g_, box_, list_, law, grav_, dt, nthreads, true, buf, tally_, &elastic_, &records_,
-                              /*prepare=*/false);
-      ++step_;
-      time_ += dt;
+    if (record_last_ && s == nsteps_ - 1) {  // a record step: plain evaluation with records
+      compute_forces<L, true>(e_.g_, e_.box_, e_.list_, law_, e_.grav_, dt_, nthreads_, true, buf_, e_.tally_,
+                              &e_.elastic_, &e_.records_, /*prepare=*/false);
+      ++e_.step_;
+      e_.time_ += dt_;
       ++s;
       whole(Kick::Last);
       break;
     }
-    const std::int64_t stop_at = record_last ? nsteps - 1 : nsteps;
-    std::int64_t s_end = s;
-    bool rebuild_end = false;
-    double bound_end = drift_bound_;
-    if (ws_->n_flags < nthreads) {
-      ws_->halo_flags = std::make_unique<StepFlag[]>(nthreads);
-      ws_->n_flags = nthreads;
-    }
-    StepFlag* halo_flags = ws_->halo_flags.get();
-    for (int t = 0; t < nthreads; ++t) halo_flags[t].step.store(s, std::memory_order_relaxed);
-    StepBarrier& barrier = *ws_->step_barrier;
-    barrier.reset(nthreads);
-#pragma omp parallel num_threads(nthreads)
-    {
-      const int t = omp_get_thread_num();
-      std::int64_t sl = s;
-      double bound = drift_bound_;
-      for (;;) {
-        force_thread<L, false, true>(g_, box_, list_, law, grav_, dt, buf, t, /*preset=*/true,
-                                     [&] { halo_flags[t].publish(sl + 1); });
-        ++sl;
-        const Kick kick = sl < nsteps ? Kick::Between : Kick::Last;
-        StepSlot& mine = slot(t, sl);
-        mine.tally = buf.th[t].tally;
-        update_own(t, kick, mine, false, Share::Own);  // the grains only this thread's pairs reach
-        // The grains in a lower thread's halo, once that thread has written it (and reads
-        // them no more this step).
-        for (int u = 0; u < t; ++u)
-          if (buf.th[u].hi > buf.th[t].begin) halo_flags[u].wait_for(sl);
-        update_own(t, kick, mine, nthreads > 1, Share::Halo);
-        barrier.wait();
-        if (t == 0) {
-          for (int u = 0; u < nthreads; ++u) add_dissipation(tally_, slot(u, sl).tally);
-          ++step_;
-          time_ += dt;
-        }
-        bool again = false;
-        if (kick == Kick::Between) {
-          if (t == 0) add_gravity_work(sl);
-          if (after_drift(bound, sl)) {
-            mine.moved = moved(buf.th[t].begin, buf.th[t].end);
-            barrier.wait();
-            for (int k = 0; k < nthreads; ++k) again |= slot(k, sl).moved != 0;
-          }
-        }
-        if (kick == Kick::Last || again || sl >= stop_at) {
-          if (t == 0) {
-            s_end = sl;
-            rebuild_end = again;
-            bound_end = bound;
-          }
-          break;
-        }
-      }
-    }
-    s = s_end;
-    rebuild = rebuild_end;
-    drift_bound_ = bound_end;
+    const auto ti = Clock::now();
+    team(s, rebuild);
+    inside += seconds_since(ti);
   }
+  if (prof_) prof_->outside_s += seconds_since(t0) - inside;
+}
+
+template <class L>
+void Engine::run(const L& law, std::int64_t nsteps, bool record_last) {
+  const std::int64_t builds0 = nb_.builds();
+  StepLoop<L>(*this, law, nsteps, record_last).run();
+  if (ws_->profile) ws_->profile->builds += nb_.builds() - builds0;
 }
 
 void Engine::advance(std::int64_t nsteps) {
@@ -346,9 +497,7 @@ void Engine::advance_recording() {
   with_law([&](const auto& law) { run(law, 1, true); });
 }
 
-Snapshot Engine::snapshot(const std::string& stage) const {
-  return Snapshot{g_, box_, p_, time_, step_, theta_, stage, false, &records_, tally_, elastic_, z_base_};
-}
+EngineView Engine::view() const { return EngineView{g_, box_, p_, time_, step_, grav_, &records_, tally_, elastic_}; }
 
 EngineState Engine::state() const {
   EngineState s;
@@ -357,11 +506,13 @@ EngineState Engine::state() const {
   s.x_at_build = nb_.x_at_build();
   s.time = time_;
   s.step = step_;
-  s.theta_deg = theta_;
+  s.gravity = grav_;
   s.energy = tally_;
   s.builds = nb_.builds();
   return s;
 }
+
+const StepProfile* Engine::step_profile() const { return ws_->profile.get(); }
 
 std::size_t Engine::memory_bytes() const {
   // Every array the engine holds, at its allocated size: grains, pair list with history,

@@ -1,6 +1,7 @@
 #pragma once
 // The engine: grains, pair list, contact law and the velocity-Verlet step loop. It knows
-// nothing of scenes, chutes or output; drivers advance it and observers read its snapshot.
+// gravity as a vector and nothing of scenes, chutes, stages or output; drivers advance it and
+// read its view.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include "engine/model_params.hpp"
 #include "engine/pair_list.hpp"
 #include "engine/snapshot.hpp"
+#include "engine/step_profile.hpp"
 
 namespace chute {
 
@@ -26,7 +28,7 @@ struct EngineState {
   std::vector<Vec3> x_at_build;
   double time = 0.0;
   std::int64_t step = 0;
-  double theta_deg = 0.0;
+  Vec3 gravity = Vec3(0.0, 0.0, -1.0);  // the stored forces include it
   EnergyTally energy;
   std::int64_t builds = 0;
 };
@@ -42,15 +44,13 @@ class Engine {
 
   // Parameter changes take effect at the next step; contact history is kept.
   void set_model(const ModelParams& p);
-  void set_theta(double deg);  // gravity of magnitude 1 tilted by θ (flow along +x)
-  void set_gravity(const Vec3& g);  // any other body force per unit mass
-  void set_z_base(double z) { z_base_ = z; }  // reported in snapshots
-  double z_base() const { return z_base_; }
+  // The body force per unit mass (straight down, magnitude 1, until set).
+  void set_gravity(const Vec3& g);
 
   void advance(std::int64_t nsteps);  // plain steps, no contact records
   void advance_recording();            // one step that also records every contact
 
-  Snapshot snapshot(const std::string& stage) const;
+  EngineView view() const;
   EngineState state() const;
 
   const Grains& grains() const { return g_; }
@@ -62,17 +62,20 @@ class Engine {
   double elastic_energy() const { return elastic_; }
   double time() const { return time_; }
   std::int64_t step() const { return step_; }
-  double theta_deg() const { return theta_; }
   Vec3 gravity() const { return grav_; }
   std::int64_t neighbor_builds() const { return nb_.builds(); }
   int threads() const { return opt_.threads; }
   std::size_t memory_bytes() const;  // grains, pair list, history, buffers
+  // Per-thread timings of the step loop, when CHUTELAB_STEP_PROFILE=1 (else null).
+  const StepProfile* step_profile() const;
 
  private:
   template <class F>
   void with_law(F&& f) const;
   template <class L>
   void run(const L& law, std::int64_t nsteps, bool record_last);
+  template <class L>
+  class StepLoop;  // one call's steps (engine.cpp)
   void evaluate_setup();
 
   Grains g_;
@@ -89,9 +92,7 @@ class Engine {
   std::vector<ContactRecord> records_;  // touching contacts of the last record step
   EnergyTally tally_;
   double elastic_ = 0.0;
-  Vec3 grav_;
-  double theta_ = 0.0;
-  double z_base_ = 0.0;
+  Vec3 grav_ = Vec3(0.0, 0.0, -1.0);
   double drift_bound_ = 0.0;  // bound on any grain's displacement since the last build
   double time_ = 0.0;
   std::int64_t step_ = 0;

@@ -29,9 +29,14 @@
 
 namespace chute {
 
-struct KernelTally {
-  double diss_normal = 0, diss_tangential = 0, diss_sliding = 0, elastic = 0;
+// The four sums of an evaluation, for one contact at a time (double) or a pack of them: energy
+// dissipated by normal damping, tangential damping and Coulomb sliding, and (record steps) the
+// elastic energy in the springs. The same names as ContactResultT's and EnergyTally's.
+template <class T>
+struct TallyT {
+  T diss_normal = T(0.0), diss_tangential = T(0.0), diss_sliding = T(0.0), elastic = T(0.0);
 };
+using KernelTally = TallyT<double>;
 
 // One thread's working arrays (grown, never shrunk; aligned so threads never share a line).
 struct alignas(64) ThreadScratch {
@@ -108,6 +113,48 @@ inline void split_by_cost(std::size_t n, int threads, ForceBuffers& buf) {
 
 }  // namespace detail
 
+// The geometry of a contact (i, j) seen from i, for one contact (Vec3) or a pack (Vec3T<Pack>):
+// the same arithmetic either way. Fixed grains are those with 1/m = 0.
+template <class V3, class T = scalar_of<V3>>
+CHUTE_INLINE ContactGeometryT<V3> contact_geometry(const V3& xi, const V3& xj, const V3& shift, T ri, T rj, T mi,
+                                                   T mj, T inv_mi, T inv_mj, const V3& vi, const V3& vj,
+                                                   const V3& wi, const V3& wj, double dt) {
+  ContactGeometryT<V3> geo;
+  const V3 del = xi - xj - shift;
+  const T r = lane_sqrt(del.squaredNorm());
+  geo.n = del * (1.0 / r);  // one division, not three
+  geo.overlap = ri + rj - r;
+  const T mm = mi * mj / (mi + mj);
+  geo.meff = choose(inv_mi == 0.0, mj, choose(inv_mj == 0.0, mi, mm));
+  const V3 vr = vi - vj;
+  geo.vn = vr.dot(geo.n);
+  const V3 wr = ri * wi + rj * wj;
+  geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
+  geo.dt = dt;
+  return geo;
+}
+
+// One touching contact as observers get it (both paths, lane by lane for packs).
+CHUTE_INLINE ContactRecord contact_record(std::int32_t i, std::int32_t j, std::int8_t sx, std::int8_t sy,
+                                          bool sliding, double fn, const Vec3& n, const Vec3& ft, double overlap,
+                                          const Vec3& xi, double ri, const TallyT<double>& diss, double dt) {
+  ContactRecord c;
+  c.i = i;
+  c.j = j;
+  c.sx = sx;
+  c.sy = sy;
+  c.sliding = sliding;
+  c.fn = fn;
+  c.n = n;
+  c.ft = ft;
+  c.overlap = overlap;
+  c.point = xi - (ri - 0.5 * overlap) * n;
+  c.power_sliding = diss.diss_sliding / dt;
+  c.power_normal = diss.diss_normal / dt;
+  c.power_tangential = diss.diss_tangential / dt;
+  return c;
+}
+
 // One thread's share of a force evaluation: phases A and B for its grains (S.begin..S.end),
 // into g.f / g.t for the grains it owns (gravity m g included on flowing grains) and into its
 // halo buffer for the grains above (then force_halo_add, after every thread is done). When
@@ -123,239 +170,253 @@ struct NoSignal {
   void operator()() const {}
 };
 
+namespace detail {
+
+// The arrays one thread's evaluation reads and writes, and its passes over pairs. (Its
+// methods are inlined into force_thread: out of line, the loads through `this` cost.)
+template <class L, bool Record, bool Update>
+struct ForcePass {
+  static constexpr int hs = L::history_size;
+  const L& law;
+  ThreadScratch& S;
+  const Vec3 *X, *V, *W;
+  const double *R, *M, *IM;
+  const std::int32_t* J;
+  const std::int8_t *SX, *SY;
+  double* HIST;
+  std::uint8_t *TOUCH, *SLIDE;
+  Vec3 *F, *T, *HF, *HT;  // own grains' forces and torques; the halo's, grains [i1, hi)
+  std::int32_t *PAIR, *GI;
+  std::size_t i1;
+  double lx, ly, dt, dtl;  // dtl: the springs' time step (0 at setup: LAMMPS's no shear update)
+  TouchInput tin;
+  TouchHistory th;
+  KernelTally sum;
+
+  // Adds one contact's force (on i, opposite on j) and torques, in pair order. (i is always
+  // the thread's own grain; j > i is its own or in its halo.)
+  CHUTE_INLINE void deposit(std::size_t i, std::size_t j, const Vec3& force, const Vec3& tor) {
+    F[i] += force;
+    T[i] -= R[i] * tor;
+    const bool own = j < i1;
+    Vec3& fj = own ? F[j] : HF[j - i1];
+    Vec3& tj = own ? T[j] : HT[j - i1];
+    fj -= force;
+    tj -= R[j] * tor;
+  }
+
+  // The packs of touching contacts [k0, nk): returns where the single contacts begin. Record
+  // steps run this same loop (only writing records besides), so recording a step never changes
+  // its forces: output must not change the trajectory.
+  CHUTE_INLINE std::size_t packs(std::size_t nk) {
+    constexpr std::size_t LANES = Pack::size();
+    using V3 = Vec3T<Pack>;
+    TallyT<Pack> ps;
+    std::size_t k0 = 0;
+    for (; k0 + LANES <= nk; k0 += LANES) {
+      alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], i3[LANES], j3[LANES], p3[LANES];
+      for (std::size_t l = 0; l < LANES; ++l) {
+        pi[l] = PAIR[k0 + l];
+        ii[l] = GI[k0 + l];
+        jj[l] = J[pi[l]];
+        i3[l] = 3 * ii[l];
+        j3[l] = 3 * jj[l];
+        p3[l] = hs * pi[l];
+      }
+      auto gather3 = [&](const Vec3* a, const std::int32_t* idx3) __attribute__((always_inline)) {
+        const double* b = a->data();
+        return V3(gather(b, idx3), gather(b + 1, idx3), gather(b + 2, idx3));
+      };
+      const Pack shx([&](auto l) { return SX[pi[l]] * lx; });
+      const Pack shy([&](auto l) { return SY[pi[l]] * ly; });
+      const Pack ri = gather(R, ii), rj = gather(R, jj);
+      const ContactGeometryT<V3> geo =
+          contact_geometry(gather3(X, i3), gather3(X, j3), V3{shx, shy, Pack(0.0)}, ri, rj, gather(M, ii), gather(M, jj),
+                           gather(IM, ii), gather(IM, jj), gather3(V, i3), gather3(V, j3), gather3(W, i3), gather3(W, j3), dtl);
+      V3 shear = V3::Zero();
+      if constexpr (hs > 0)
+        for (int c = 0; c < 3; ++c) shear[c] = gather(HIST + c, p3);
+      const ContactResultT<V3> res = law.evaluate(geo, shear);
+      const V3 force = res.fn * geo.n + res.ft;
+      const V3 tor = geo.n.cross(res.ft);
+      ps.diss_normal += res.diss_normal;
+      ps.diss_tangential += res.diss_tangential;
+      ps.diss_sliding += res.diss_sliding;
+      alignas(64) double fo[3][LANES], to[3][LANES], sh[3][LANES];
+      for (int c = 0; c < 3; ++c) {
+        force[c].copy_to(fo[c], stdx::vector_aligned);
+        tor[c].copy_to(to[c], stdx::vector_aligned);
+        if constexpr (hs > 0) shear[c].copy_to(sh[c], stdx::vector_aligned);
+      }
+      for (std::size_t l = 0; l < LANES; ++l) {
+        const std::int32_t p = pi[l];
+        if constexpr (hs > 0)
+          for (int c = 0; c < 3; ++c) HIST[std::size_t(p) * hs + c] = sh[c][l];
+        TOUCH[p] = 1;
+        SLIDE[p] = res.sliding[l];
+        deposit(std::size_t(ii[l]), std::size_t(jj[l]), Vec3(fo[0][l], fo[1][l], fo[2][l]),
+                Vec3(to[0][l], to[1][l], to[2][l]));
+      }
+      if constexpr (Record) {
+        ps.elastic += res.elastic;
+        alignas(64) double nv[3][LANES], fv[3][LANES], fnv[LANES], ov[LANES], pn[LANES], pt[LANES], psl[LANES];
+        for (int c = 0; c < 3; ++c) {
+          geo.n[c].copy_to(nv[c], stdx::vector_aligned);
+          res.ft[c].copy_to(fv[c], stdx::vector_aligned);
+        }
+        res.fn.copy_to(fnv, stdx::vector_aligned);
+        geo.overlap.copy_to(ov, stdx::vector_aligned);
+        res.diss_normal.copy_to(pn, stdx::vector_aligned);
+        res.diss_tangential.copy_to(pt, stdx::vector_aligned);
+        res.diss_sliding.copy_to(psl, stdx::vector_aligned);
+        for (std::size_t l = 0; l < LANES; ++l) {
+          const std::int32_t p = pi[l], i = ii[l];
+          S.records.push_back(contact_record(i, jj[l], SX[p], SY[p], res.sliding[l], fnv[l],
+                                             Vec3(nv[0][l], nv[1][l], nv[2][l]), Vec3(fv[0][l], fv[1][l], fv[2][l]),
+                                             ov[l], X[i], R[i], KernelTally{pn[l], pt[l], psl[l], 0.0}, dt));
+        }
+      }
+    }
+    sum.diss_normal += stdx::reduce(ps.diss_normal);
+    sum.diss_tangential += stdx::reduce(ps.diss_tangential);
+    sum.diss_sliding += stdx::reduce(ps.diss_sliding);
+    if constexpr (Record) sum.elastic += stdx::reduce(ps.elastic);
+    return k0;
+  }
+
+  // Touching contacts [k0, nk) one at a time: the remainder of the packs, and setup evaluations.
+  CHUTE_INLINE void singles(std::size_t k0, std::size_t nk) {
+    for (std::size_t k = k0; k < nk; ++k) {
+      const std::int32_t p = PAIR[k];
+      const std::int32_t i = GI[k];
+      const std::int32_t j = J[p];
+      const double ri = R[i], rj = R[j];
+      const ContactGeometry geo = contact_geometry(X[i], X[j], Vec3(SX[p] * lx, SY[p] * ly, 0.0), ri, rj, M[i], M[j],
+                                                   IM[i], IM[j], V[i], V[j], W[i], W[j], dtl);
+      Vec3 shear = Vec3::Zero();
+      double* hp = HIST + static_cast<std::size_t>(p) * hs;
+      if constexpr (hs > 0) shear = Vec3(hp[0], hp[1], hp[2]);
+      const ContactResult res = law.evaluate(geo, shear);
+      const Vec3 force = res.fn * geo.n + res.ft;
+      const Vec3 tor = geo.n.cross(res.ft);
+      if constexpr (Update) {
+        if constexpr (hs > 0)
+          for (int c = 0; c < 3; ++c) hp[c] = shear[c];
+        TOUCH[p] = 1;
+        SLIDE[p] = res.sliding;
+        sum.diss_normal += res.diss_normal;
+        sum.diss_tangential += res.diss_tangential;
+        sum.diss_sliding += res.diss_sliding;
+      }
+      deposit(std::size_t(i), std::size_t(j), force, tor);
+      if constexpr (Record) {
+        sum.elastic += res.elastic;
+        S.records.push_back(contact_record(i, j, SX[p], SY[p], res.sliding, res.fn, geo.n, res.ft, geo.overlap, X[i],
+                                           ri, KernelTally{res.diss_normal, res.diss_tangential, res.diss_sliding, 0.0},
+                                           dt));
+      }
+    }
+  }
+
+  // Passes A and B over the pairs of rows (grains i) [ra, rb).
+  CHUTE_INLINE void rows(const std::int32_t* START, std::size_t ra, std::size_t rb) {
+    // ---- A: which listed pairs touch ----
+    const std::size_t nk = touching_pairs<Update>(tin, th, START[ra], START[rb], PAIR, GI);
+    // ---- B: the law on the touching pairs, a pack of contacts per SIMD instruction ----
+    std::size_t k0 = 0;
+    if constexpr (Update) k0 = packs(nk);
+    singles(k0, nk);
+  }
+};
+
+}  // namespace detail
+
 template <class L, bool Record, bool Update, class Signal = NoSignal>
 void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const Vec3& grav, double dt,
                   ForceBuffers& buf, int tid, bool preset = false, Signal&& halo_done = {}) {
-  constexpr int hs = L::history_size;
-  const double lx = box.lx, ly = box.ly;
-  const double dtl = Update ? dt : 0.0;  // setup: springs as they are (LAMMPS: no shear update)
-  const Vec3* X = g.x.data();
-  const Vec3* V = g.v.data();
-  const Vec3* W = g.w.data();
-  const double* R = g.r.data();
-  const double* M = g.m.data();
-  const double* IM = g.inv_m.data();
-  const std::uint8_t* FIX = g.fixed.data();
+  ThreadScratch& S = buf.th[tid];
+  const std::size_t i0 = S.begin, i1 = S.end;
   const std::int32_t* START = list.start.data();
-  const std::int32_t* J = list.j.data();
-  const std::int8_t* SX = list.sx.data();
-  const std::int8_t* SY = list.sy.data();
-  double* HIST = list.history.data();
-  std::uint8_t* TOUCH = list.touching.data();
-  std::uint8_t* SLIDE = list.sliding.data();
-  {
-    ThreadScratch& S = buf.th[tid];
-    const std::size_t i0 = S.begin, i1 = S.end;
-    const std::size_t npairs = static_cast<std::size_t>(START[i1] - START[i0]);  // (the most rows() sees)
-    if (S.pair.size() < npairs + 8) {
-      S.pair.resize(npairs + 8);
-      S.gi.resize(npairs + 8);
-    }
-    std::int32_t* PAIR = S.pair.data();
-    std::int32_t* GI = S.gi.data();
-
-    // ---- the force buffers: gravity first on the own grains, zero on the halo
-    Vec3* F = g.f.data();
-    Vec3* T = g.t.data();
-    if (!preset)
-      for (std::size_t i = i0; i < i1; ++i) {
-        F[i] = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav);
-        T[i] = Vec3::Zero();
-      }
-    const std::size_t nh = S.hi - i1;
-    if (S.F.size() < nh) {
-      S.F.resize(nh);
-      S.T.resize(nh);
-    }
-    Vec3* HF = S.F.data();
-    Vec3* HT = S.T.data();
-    for (std::size_t k = 0; k < nh; ++k) HF[k] = HT[k] = Vec3::Zero();
-    // Adds one contact's force (on i, opposite on j) and torques, in pair order.
-    // (i is always the thread's own grain; j > i is its own or in its halo.)
-    auto deposit = [&](std::size_t i, std::size_t j, const Vec3& force, const Vec3& tor) __attribute__((always_inline)) {
-      F[i] += force;
-      T[i] -= R[i] * tor;
-      const bool own = j < i1;
-      Vec3& fj = own ? F[j] : HF[j - i1];
-      Vec3& tj = own ? T[j] : HT[j - i1];
-      fj -= force;
-      tj -= R[j] * tor;
-    };
-
-    double dn = 0, dtg = 0, dsl = 0, el = 0;
-    if constexpr (Record) S.records.clear();
-    const TouchInput tin{X, R, buf.row.data(), J, SX, SY, lx, ly};
-    const TouchHistory th{TOUCH, SLIDE, HIST, hs};
-    // Passes A and B over the pairs of rows (grains i) [ra, rb). (Inlined at both calls: out of
-    // line, the captures by reference cost 7 % of a 1-thread step, measured.)
-    auto rows = [&](std::size_t ra, std::size_t rb) __attribute__((always_inline)) {
-      // ---- A: which listed pairs touch ----
-      const std::size_t nk = touching_pairs<Update>(tin, th, START[ra], START[rb], PAIR, GI);
-      // ---- B: the law on the touching pairs, a pack of contacts per SIMD instruction ----
-      std::size_t k0 = 0;
-      // Record steps run this same loop (only writing records besides), so recording a step
-      // never changes its forces: output must not change the trajectory.
-      if constexpr (Update) {
-        constexpr std::size_t LANES = Pack::size();
-        using V3 = Vec3T<Pack>;
-        Pack an(0.0), at(0.0), as(0.0), ael(0.0);
-        for (; k0 + LANES <= nk; k0 += LANES) {
-          alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], i3[LANES], j3[LANES], p3[LANES];
-          for (std::size_t l = 0; l < LANES; ++l) {
-            pi[l] = PAIR[k0 + l];
-            ii[l] = GI[k0 + l];
-            jj[l] = J[pi[l]];
-            i3[l] = 3 * ii[l];
-            j3[l] = 3 * jj[l];
-            p3[l] = hs * pi[l];
-          }
-          auto gather3 = [&](const Vec3* a, const std::int32_t* idx3) __attribute__((always_inline)) {
-            const double* b = a->data();
-            return V3(gather(b, idx3), gather(b + 1, idx3), gather(b + 2, idx3));
-          };
-          const Pack shx([&](auto l) { return SX[pi[l]] * lx; });
-          const Pack shy([&](auto l) { return SY[pi[l]] * ly; });
-          const V3 shift{shx, shy, Pack(0.0)};
-          const V3 del = gather3(X, i3) - gather3(X, j3) - shift;
-          const Pack ri = gather(R, ii), rj = gather(R, jj);
-          const Pack r = lane_sqrt(del.squaredNorm());
-          ContactGeometryT<V3> geo;
-          geo.n = del * (1.0 / r);  // one division, not three
-          geo.overlap = ri + rj - r;
-          const Pack mi = gather(M, ii), mj = gather(M, jj);
-          // Fixed grains are those with 1/m = 0.
-          const Pack fi = gather(IM, ii), fj = gather(IM, jj);
-          const Pack mm = mi * mj / (mi + mj);
-          geo.meff = choose(fi == 0.0, mj, choose(fj == 0.0, mi, mm));
-          const V3 vr = gather3(V, i3) - gather3(V, j3);
-          geo.vn = vr.dot(geo.n);
-          const V3 wr = ri * gather3(W, i3) + rj * gather3(W, j3);
-          geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
-          geo.dt = dtl;
-          V3 shear = V3::Zero();
-          if constexpr (hs > 0)
-            for (int c = 0; c < 3; ++c) shear[c] = gather(HIST + c, p3);
-          const ContactResultT<V3> res = law.evaluate(geo, shear);
-          const V3 force = res.fn * geo.n + res.ft;
-          const V3 tor = geo.n.cross(res.ft);
-          an += res.diss_normal;
-          at += res.diss_tangential;
-          as += res.diss_sliding;
-          alignas(64) double fo[3][LANES], to[3][LANES], sh[3][LANES];
-          for (int c = 0; c < 3; ++c) {
-            force[c].copy_to(fo[c], stdx::vector_aligned);
-            tor[c].copy_to(to[c], stdx::vector_aligned);
-            if constexpr (hs > 0) shear[c].copy_to(sh[c], stdx::vector_aligned);
-          }
-          for (std::size_t l = 0; l < LANES; ++l) {
-            const std::int32_t p = pi[l];
-            if constexpr (hs > 0)
-              for (int c = 0; c < 3; ++c) HIST[std::size_t(p) * hs + c] = sh[c][l];
-            TOUCH[p] = 1;
-            SLIDE[p] = res.sliding[l];
-            deposit(std::size_t(ii[l]), std::size_t(jj[l]), Vec3(fo[0][l], fo[1][l], fo[2][l]),
-                    Vec3(to[0][l], to[1][l], to[2][l]));
-          }
-          if constexpr (Record) {
-            ael += res.elastic;
-            alignas(64) double nv[3][LANES], fv[3][LANES], fnv[LANES], ov[LANES], pn[LANES], pt[LANES], ps[LANES];
-            for (int c = 0; c < 3; ++c) {
-              geo.n[c].copy_to(nv[c], stdx::vector_aligned);
-              res.ft[c].copy_to(fv[c], stdx::vector_aligned);
-            }
-            res.fn.copy_to(fnv, stdx::vector_aligned);
-            geo.overlap.copy_to(ov, stdx::vector_aligned);
-            res.diss_normal.copy_to(pn, stdx::vector_aligned);
-            res.diss_tangential.copy_to(pt, stdx::vector_aligned);
-            res.diss_sliding.copy_to(ps, stdx::vector_aligned);
-            for (std::size_t l = 0; l < LANES; ++l) {
-              const std::int32_t p = pi[l], i = ii[l];
-              ContactRecord c;
-              c.i = i;
-              c.j = jj[l];
-              c.sx = SX[p];
-              c.sy = SY[p];
-              c.sliding = res.sliding[l];
-              c.fn = fnv[l];
-              c.n = Vec3(nv[0][l], nv[1][l], nv[2][l]);
-              c.ft = Vec3(fv[0][l], fv[1][l], fv[2][l]);
-              c.overlap = ov[l];
-              c.point = X[i] - (R[i] - 0.5 * c.overlap) * c.n;
-              c.power_sliding = ps[l] / dt;
-              c.power_normal = pn[l] / dt;
-              c.power_tangential = pt[l] / dt;
-              S.records.push_back(c);
-            }
-          }
-        }
-        dn += stdx::reduce(an);
-        dtg += stdx::reduce(at);
-        dsl += stdx::reduce(as);
-        if constexpr (Record) el += stdx::reduce(ael);
-      }
-      // One contact at a time: the remainder of the packs and setup evaluations.
-      for (std::size_t k = k0; k < nk; ++k) {
-        const std::int32_t p = PAIR[k];
-        const std::int32_t i = GI[k];
-        const std::int32_t j = J[p];
-        const Vec3 del(X[i].x() - X[j].x() - SX[p] * lx, X[i].y() - X[j].y() - SY[p] * ly, X[i].z() - X[j].z());
-        const double ri = R[i], rj = R[j];
-        const double r = std::sqrt(del.squaredNorm());
-        ContactGeometry geo;
-        geo.n = del * (1.0 / r);  // as in the packed loop
-        geo.overlap = ri + rj - r;
-        const double mi = M[i], mj = M[j];
-        const double mm = mi * mj / (mi + mj);
-        geo.meff = FIX[i] ? mj : (FIX[j] ? mi : mm);
-        const Vec3 vr = V[i] - V[j];
-        geo.vn = vr.dot(geo.n);
-        const Vec3 wr = ri * W[i] + rj * W[j];
-        geo.vt = vr - geo.vn * geo.n + geo.n.cross(wr);
-        geo.dt = dtl;
-        Vec3 shear = Vec3::Zero();
-        double* hp = HIST + static_cast<std::size_t>(p) * hs;
-        if constexpr (hs > 0) shear = Vec3(hp[0], hp[1], hp[2]);
-        const ContactResult res = law.evaluate(geo, shear);
-        const Vec3 force = res.fn * geo.n + res.ft;
-        const Vec3 tor = geo.n.cross(res.ft);
-        if constexpr (Update) {
-          if constexpr (hs > 0)
-            for (int c = 0; c < 3; ++c) hp[c] = shear[c];
-          TOUCH[p] = 1;
-          SLIDE[p] = res.sliding;
-          dn += res.diss_normal;
-          dtg += res.diss_tangential;
-          dsl += res.diss_sliding;
-        }
-        deposit(std::size_t(i), std::size_t(j), force, tor);
-        if constexpr (Record) {
-          el += res.elastic;
-          ContactRecord c;
-          c.i = i;
-          c.j = j;
-          c.sx = SX[p];
-          c.sy = SY[p];
-          c.sliding = res.sliding;
-          c.fn = res.fn;
-          c.n = geo.n;
-          c.ft = res.ft;
-          c.overlap = geo.overlap;
-          c.point = X[i] - (ri - 0.5 * geo.overlap) * geo.n;
-          c.power_sliding = res.diss_sliding / dt;
-          c.power_normal = res.diss_normal / dt;
-          c.power_tangential = res.diss_tangential / dt;
-          S.records.push_back(c);
-        }
-      }
-    };
-    // The rows whose pairs reach the halo first: then `halo_done` says that the thread has
-    // written its halo forces and reads no grain of the halo any more.
-    rows(S.upper, i1);
-    halo_done();
-    rows(i0, S.upper);
-    S.tally = KernelTally{dn, dtg, dsl, el};
-
+  const std::size_t npairs = static_cast<std::size_t>(START[i1] - START[i0]);  // (the most rows() sees)
+  if (S.pair.size() < npairs + 8) {
+    S.pair.resize(npairs + 8);
+    S.gi.resize(npairs + 8);
   }
+  // ---- the force buffers: gravity first on the own grains, zero on the halo
+  Vec3* F = g.f.data();
+  Vec3* T = g.t.data();
+  const double* M = g.m.data();
+  const std::uint8_t* FIX = g.fixed.data();
+  if (!preset)
+    for (std::size_t i = i0; i < i1; ++i) {
+      F[i] = FIX[i] ? Vec3::Zero() : Vec3(M[i] * grav);
+      T[i] = Vec3::Zero();
+    }
+  const std::size_t nh = S.hi - i1;
+  if (S.F.size() < nh) {
+    S.F.resize(nh);
+    S.T.resize(nh);
+  }
+  for (std::size_t k = 0; k < nh; ++k) S.F[k] = S.T[k] = Vec3::Zero();
+  if constexpr (Record) S.records.clear();
+  using Pass = detail::ForcePass<L, Record, Update>;
+  Pass pass{law, S, g.x.data(), g.v.data(), g.w.data(), g.r.data(), M, g.inv_m.data(), list.j.data(),
+            list.sx.data(), list.sy.data(), list.history.data(), list.touching.data(), list.sliding.data(), F, T,
+            S.F.data(), S.T.data(), S.pair.data(), S.gi.data(), i1, box.lx, box.ly, dt, Update ? dt : 0.0,
+            TouchInput{g.x.data(), g.r.data(), buf.row.data(), list.j.data(), list.sx.data(), list.sy.data(),
+                       box.lx, box.ly},
+            TouchHistory{list.touching.data(), list.sliding.data(), list.history.data(), Pass::hs}, KernelTally{}};
+  // The rows whose pairs reach the halo first: then `halo_done` says that the thread has
+  // written its halo forces and reads no grain of the halo any more.
+  pass.rows(START, S.upper, i1);
+  halo_done();
+  pass.rows(START, i0, S.upper);
+  S.tally = pass.sum;
+}
+
+// force_prepare's phases, so that a running team (the step loop's) can run them between two
+// meetings: sizing (one thread), rows and costs (every thread a range of grains), the split (one
+// thread), each thread's reach (its own), the grains each shares with a lower thread's halo.
+inline void prepare_size(const Grains& g, const PairList& list, int threads, ForceBuffers& buf) {
+  if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
+  buf.row.resize(list.size());
+  buf.cost.resize(g.size() + 1);
+}
+// Grains [n t / T, n (t + 1) / T): their pairs' grain i, and (threads > 1) their cost estimates
+// (the same whatever thread computes them).
+inline void prepare_rows(int tid, int threads, const Grains& g, const PairList& list, const Box& box,
+                         ForceBuffers& buf, const Vec3* x) {
+  const std::size_t n = g.size();
+  for (std::size_t i = n * tid / threads; i < n * (tid + 1) / threads; ++i) {
+    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) buf.row[p] = static_cast<std::int32_t>(i);
+    if (threads > 1) buf.cost[i + 1] = detail::grain_cost(g, list, x, box.lx, box.ly, i);
+  }
+}
+inline void prepare_split(std::size_t n, int threads, ForceBuffers& buf) {
+  if (threads > 1) {
+    detail::split_by_cost(n, threads, buf);
+  } else {
+    buf.th[0].begin = 0;
+    buf.th[0].end = n;
+  }
+}
+// How far thread t's pairs reach (its halo [end, hi)) and its first row reaching there.
+inline void prepare_reach(int tid, const PairList& list, ForceBuffers& buf) {
+  ThreadScratch& S = buf.th[tid];
+  S.hi = S.upper = S.end;
+  for (std::size_t i = S.begin; i < S.end; ++i)
+    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
+      const auto j = static_cast<std::size_t>(list.j[p]);
+      if (j >= S.end && S.upper == S.end) S.upper = i;  // the first row reaching the halo
+      S.hi = std::max(S.hi, j + 1);
+    }
+}
+// [begin, shared): thread t's grains in a lower thread's halo (once every reach is known).
+inline void prepare_shared(int tid, ForceBuffers& buf) {
+  std::size_t reach = 0;  // the highest halo end of the threads below
+  for (int u = 0; u < tid; ++u) reach = std::max(reach, buf.th[u].hi);
+  ThreadScratch& S = buf.th[tid];
+  S.shared = std::min(S.end, std::max(S.begin, reach));
 }
 
 // Sizes the per-thread buffers, splits the grains among threads (estimating which pairs touch
@@ -365,36 +426,13 @@ void force_thread(Grains& g, const Box& box, PairList& list, const L& law, const
 // same however the steps are split into calls, and after a restart.
 inline void force_prepare(const Grains& g, const PairList& list, const Box& box, int threads, ForceBuffers& buf,
                           const Vec3* xr = nullptr) {
-  const std::size_t n = g.size();
-  if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
-  buf.row.resize(list.size());
-  buf.cost.resize(n + 1);
+  prepare_size(g, list, threads, buf);
   const Vec3* x = xr ? xr : g.x.data();
-  // (The split's costs: the same whatever the thread that computes them.)
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) buf.row[p] = static_cast<std::int32_t>(i);
-    if (threads > 1) buf.cost[i + 1] = detail::grain_cost(g, list, x, box.lx, box.ly, i);
-  }
-  if (threads > 1) {
-    detail::split_by_cost(n, threads, buf);
-  } else {
-    buf.th[0].begin = 0;
-    buf.th[0].end = n;
-  }
-  std::size_t reach = 0;  // the highest halo end of the threads below
-  for (int t = 0; t < threads; ++t) {
-    ThreadScratch& S = buf.th[t];
-    S.hi = S.upper = S.end;
-    for (std::size_t i = S.begin; i < S.end; ++i)
-      for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
-        const auto j = static_cast<std::size_t>(list.j[p]);
-        if (j >= S.end && S.upper == S.end) S.upper = i;  // the first row reaching the halo
-        S.hi = std::max(S.hi, j + 1);
-      }
-    S.shared = std::min(S.end, std::max(S.begin, reach));
-    reach = std::max(reach, S.hi);
-  }
+#pragma omp parallel num_threads(threads)
+  prepare_rows(omp_get_thread_num(), threads, g, list, box, buf, x);
+  prepare_split(g.size(), threads, buf);
+  for (int t = 0; t < threads; ++t) prepare_reach(t, list, buf);
+  for (int t = 0; t < threads; ++t) prepare_shared(t, buf);
 }
 
 // With several threads, after every thread's force_thread: adds to grains [b, e) the halo

@@ -4,6 +4,9 @@
 // than half the skin; history of touching pairs is carried over by grain id, so it survives
 // rebuilds, spatial re-sorting and periodic wraps.
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "engine/box.hpp"
@@ -31,13 +34,28 @@ struct NeighborOptions {
   int threads = 1;
 };
 
+// How the threads of a team that is already running meet: every thread calls it, and none
+// returns before all have called it (the step loop's barrier).
+using TeamMeet = std::function<void()>;
+
 // Builds and maintains a PairList. Holds the cell grid and the positions at the last build.
+// A build runs in phases: the grid and the re-sort of the grains (one thread), the scan for
+// candidate pairs (each thread a range of grains, into its own buffer), the join of those
+// buffers in grain order, and the hand-over of the touching pairs' history. The list depends on
+// neither the thread count nor which thread ran which phase.
 class NeighborBuilder {
  public:
   explicit NeighborBuilder(NeighborOptions opt) : opt_(opt) {}
 
-  // Wraps positions, optionally re-sorts grains, rebuilds the list (carrying history).
+  // Wraps positions, optionally re-sorts grains, rebuilds the list (carrying history), in
+  // parallel regions of its own.
   void build(Grains& g, const Box& box, PairList& list);
+  // The same build by a running team of options().threads threads, each calling with its id
+  // (the step loop's, so that a rebuild wakes no thread). A failure (a grain escaped, a
+  // non-finite position) is not thrown here: every thread returns false, and take_error()
+  // gives it to the caller once the team has ended.
+  bool build_in_team(int tid, Grains& g, const Box& box, PairList& list, const TeamMeet& meet);
+  std::exception_ptr take_error() { return std::exchange(error_, nullptr); }
   // True when a flowing grain of [b, e) has moved more than skin/2 since the last build (and
   // before the first build).
   bool moved_past_half_skin(const Grains& g, std::size_t b, std::size_t e) const;
@@ -62,12 +80,27 @@ class NeighborBuilder {
     std::vector<std::int8_t> sx, sy;
     std::size_t count = 0;
   };
+  struct Grid {  // the cell grid of the build in progress (z slowest)
+    int ncx = 1, ncy = 1, ncz = 1;
+    double cut = 0, zmin = 0, csx = 0, csy = 0;
+    std::size_t ncells = 0;
+    bool have_old = false;  // the list holds a previous build whose history carries over
+  };
+  // The phases, in order (one thread: grid, offsets; every thread of `threads`: the others).
+  void make_grid(Grains& g, const Box& box, PairList& list);  // wrap, grid, sort, keep the old list
+  void scan(int tid, int threads, const Grains& g, const Box& box, PairList& list);
+  void join_offsets(int threads, PairList& list);
+  void join(int tid, int threads, const Grains& g, PairList& list);
+  void carry_history(int tid, int threads, PairList& list) const;
+
   NeighborOptions opt_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::int32_t> cell_of_, cell_start_, order_, inv_, fill_;
+  Grid grid_;
   OldList old_;
   std::vector<Candidates> tbuf_;
   std::int64_t builds_ = 0;
+  std::exception_ptr error_;
 };
 
 // Brute-force reference: every pair (i<j) within r_i + r_j + skin under minimum image.

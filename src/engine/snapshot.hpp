@@ -1,6 +1,7 @@
 #pragma once
-// The read-only view observers get: grains, box, time, and (on record steps) every touching
-// contact with its forces and sliding flag exactly as the force law produced them.
+// The engine's read-only view at a step: grains, box, time, gravity, and (on record steps) every
+// touching contact with its forces and sliding flag exactly as the force law produced them.
+// (Observers read it inside a measure/snapshot.hpp Snapshot, with the chute's context.)
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,19 +34,16 @@ struct EnergyTally {
   double diss_sliding = 0.0;     // Coulomb sliding
 };
 
-struct Snapshot {
+struct EngineView {
   const Grains& grains;
   const Box& box;
   const ModelParams& model;
   double time;                 // sqrt(d/g)
   std::int64_t step;
-  double theta_deg;
-  std::string stage;
-  bool measuring = false;      // the current stage is one in which observers average
-  const std::vector<ContactRecord>* contacts;  // null unless this is a record step
+  Vec3 gravity;                // body force per unit mass
+  const std::vector<ContactRecord>* contacts;  // the last record step's (current on record steps)
   const EnergyTally& energy;
   double elastic_energy;       // stored in the springs (valid on record steps)
-  double z_base = 0.0;         // base surface height: z = 0 of profiles
 };
 
 double kinetic_energy(const Grains& g);     // translational, flowing grains

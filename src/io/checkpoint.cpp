@@ -70,7 +70,7 @@ void write_checkpoint(const std::string& path, const EngineState& s, const RunRe
   try {
     {
       H5File f = H5File::create(tmp);
-      write_state(f, s, StateMeta{run.box, run.z_base, run.scene_toml});
+      write_state(f, s, StateMeta{run.box, run.theta_deg, run.z_base, run.scene_toml});
       f.group("/checkpoint");
       f.attr("/checkpoint", "format", std::string(kFormat));
       f.attr("/checkpoint", "format_version", kCheckpointFormatVersion);
@@ -122,6 +122,7 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path), f_(op
     state_ = read_state(f_, path, &meta);
     run_.scene_toml = meta.scene_toml;
     run_.box = meta.box;
+    run_.theta_deg = meta.theta_deg;
     run_.z_base = meta.z_base;
     run_.seed = static_cast<std::uint64_t>(f_.attr_i64("/checkpoint", "seed"));
     run_.threads = f_.attr_i64("/checkpoint", "threads");

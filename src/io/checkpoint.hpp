@@ -32,6 +32,7 @@ struct RunRecord {
   std::int64_t stage_start_step = 0;
   std::vector<std::string> stage_end;  // how each finished stage ended
   Box box;
+  double theta_deg = 0.0;      // the chute's inclination at the checkpoint
   double z_base = 0.0;
   std::string base_source;     // facts of the run's start, for summary.json
   double base_build_s = 0.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "chute/incline.hpp"
 #include "io/h5file.hpp"
 
 namespace chute {
@@ -106,7 +107,7 @@ void write_state(H5File& f, const EngineState& s, const StateMeta& meta) {
   f.attr("/", "chutelab_version", std::string(CHUTELAB_VERSION));
   f.attr("/", "time", s.time);
   f.attr("/", "step", static_cast<std::int64_t>(s.step));
-  f.attr("/", "theta_deg", s.theta_deg);
+  f.attr("/", "theta_deg", meta.theta_deg);
   f.attr("/", "lx", meta.box.lx);
   f.attr("/", "ly", meta.box.ly);
   f.attr("/", "z_base", meta.z_base);
@@ -163,7 +164,8 @@ EngineState read_state(const H5File& f, const std::string& path, StateMeta* meta
   EngineState s;
   s.time = f.attr_f64("/", "time");
   s.step = f.attr_i64("/", "step");
-  s.theta_deg = f.attr_f64("/", "theta_deg");
+  const double theta_deg = f.attr_f64("/", "theta_deg");
+  s.gravity = incline_gravity(theta_deg);  // exactly the vector the state's forces include
   s.builds = f.attr_i64("/", "neighbor_builds");
   s.energy.gravity_work = f.attr_f64("/", "gravity_work");
   s.energy.diss_normal = f.attr_f64("/", "diss_normal");
@@ -201,11 +203,12 @@ EngineState read_state(const H5File& f, const std::string& path, StateMeta* meta
   for (double h : L.history)
     if (!std::isfinite(h)) throw H5Error("'" + path + "': non-finite contact history");
   if (!finite3(s.x_at_build)) throw H5Error("'" + path + "': non-finite position at the last neighbour build");
-  if (s.step < 0 || !std::isfinite(s.time) || !std::isfinite(s.theta_deg) || s.builds < 0)
+  if (s.step < 0 || !std::isfinite(s.time) || !std::isfinite(theta_deg) || s.builds < 0)
     throw H5Error("'" + path + "': implausible clock (step, time, inclination or build count)");
   if (meta) {
     meta->box.lx = f.attr_f64("/", "lx");
     meta->box.ly = f.attr_f64("/", "ly");
+    meta->theta_deg = theta_deg;
     meta->z_base = f.attr_f64("/", "z_base");
     meta->scene_toml = f.attr_str("/", "scene");
     if (!(meta->box.lx > 0) || !(meta->box.ly > 0) || !std::isfinite(meta->box.lx) ||

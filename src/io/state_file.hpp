@@ -11,8 +11,11 @@ class H5File;
 
 inline constexpr std::int64_t kStateFormatVersion = 1;
 
+// The chute around a state: the engine's state holds gravity as a vector, the file the
+// inclination it is tilted by (chute/incline.hpp), which read_state turns back into that vector.
 struct StateMeta {
   Box box;
+  double theta_deg = 0.0;  // the chute's inclination
   double z_base = 0.0;  // base surface height (profiles' z = 0)
   std::string scene_toml;  // the resolved scene that produced the state ("" if none)
 };

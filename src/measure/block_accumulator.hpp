@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 #include "measure/observer.hpp"
 #include "measure/profile_channels.hpp"
 

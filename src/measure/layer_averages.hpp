@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <deque>
 
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 #include "measure/block_accumulator.hpp"
 #include "measure/profile_estimators.hpp"
 #include "measure/profile_sampler.hpp"

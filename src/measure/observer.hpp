@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/checkpointable.hpp"
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 
 namespace chute {
 

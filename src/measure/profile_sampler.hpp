@@ -4,7 +4,7 @@
 // grain counts binned at the grain centre, and contact quantities (counts, sliding flags,
 // dissipation rates, friction mobilisation) at the contact point, contact stress shared
 // along the branch vector.
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 #include "measure/depth_bins.hpp"
 #include "measure/profile_channels.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/snapshot.hpp"
+#include "measure/snapshot.hpp"
 
 namespace chute {
 

@@ -206,6 +206,7 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
                                             " differs from the scene's box.lx x box.ly = " + fmt(cfg.box.lx) +
                                             " x " + fmt(cfg.box.ly));
     out.z_base = meta.z_base;
+    out.theta_deg = meta.theta_deg;
     out.n_base = out.state->grains.count_fixed();
     out.n_flowing = out.state->grains.size() - out.n_base;
     out.base_source = init;
@@ -267,10 +268,8 @@ std::unique_ptr<Engine> make_engine(InitialState& init, const ChuteConfig& cfg, 
   EngineOptions eo;
   eo.threads = threads;
   eo.neighbor = cfg.neighbor;
-  std::unique_ptr<Engine> e = init.state ? std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo)
-                                         : std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
-  e->set_z_base(init.z_base);
-  return e;
+  return init.state ? std::make_unique<Engine>(std::move(*init.state), cfg.box, cfg.model, eo)
+                    : std::make_unique<Engine>(std::move(init.grains), cfg.box, cfg.model, eo);
 }
 
 }  // namespace chute

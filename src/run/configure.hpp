@@ -21,6 +21,7 @@ struct InitialState {
   Grains grains;          // when built or loaded from a data file
   std::unique_ptr<EngineState> state;  // when continuing from a ChuteLab state file
   double z_base = 0.0;    // base surface height (z = 0 of profiles)
+  double theta_deg = 0.0; // the inclination a state file was saved at (its gravity's tilt)
   std::size_t n_base = 0, n_flowing = 0;
   std::string base_source;  // "built", "cache:<file>", or the state file
   double base_build_s = 0.0;
@@ -31,7 +32,7 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
                                    const LogFn& log);
 
 // The engine that starts from `init` (its grains or state are moved out), on `threads` threads
-// with the scene's neighbour settings, its base height set.
+// with the scene's neighbour settings (gravity: the state's, else straight down).
 std::unique_ptr<Engine> make_engine(InitialState& init, const ChuteConfig& cfg, int threads);
 
 std::string default_cache_dir();

@@ -124,6 +124,7 @@ Run::Run(const RunArgs& a, RunOptions o) : opt_(std::move(o)), quiet_(a.quiet) {
   if (checkpoint_) {
     const RunRecord& old = checkpoint_->run();
     record_.z_base = old.z_base;
+    record_.theta_deg = old.theta_deg;
     record_.base_source = old.base_source;
     record_.base_build_s = old.base_build_s;
     record_.resumes = old.resumes + 1;
@@ -132,11 +133,11 @@ Run::Run(const RunArgs& a, RunOptions o) : opt_(std::move(o)), quiet_(a.quiet) {
     eo.threads = threads_;
     eo.neighbor = cfg_.neighbor;
     engine_ = std::make_unique<Engine>(std::move(checkpoint_->state()), cfg_.box, cfg_.model, eo);
-    engine_->set_z_base(record_.z_base);
   } else {
     if (opt_.folder) write_text_atomic(dir_ + "/scene.toml", record_.scene_toml);
     InitialState init = prepare_initial_state(scene_, cfg_, threads_, [this](const std::string& m) { log(m); });
     record_.z_base = init.z_base;
+    record_.theta_deg = init.theta_deg;
     record_.base_source = init.base_source;
     record_.base_build_s = init.base_build_s;
     continues_state_ = init.state != nullptr;
@@ -213,7 +214,7 @@ nlohmann::json Run::summary(const RunOutcome& outcome) const {
   sum["N_base"] = n_base;
   sum["H_nominal"] = cfg_.h_nominal;
   sum["box"] = {{"lx", cfg_.box.lx}, {"ly", cfg_.box.ly}};
-  sum["theta_deg"] = e.theta_deg();
+  sum["theta_deg"] = record_.theta_deg;
   sum["mu"] = cfg_.model.mu;
   sum["k_n"] = cfg_.model.k_n;
   sum["k_t"] = cfg_.model.k_t;
@@ -249,7 +250,7 @@ RunResult Run::stopped_by_health(const std::string& why) {
     r.dir = dir_;
     // Keep the evidence: the state at the moment of failure, and a summary saying why.
     write_state_atomic(dir_ + "/failed_state.h5", engine_->state(),
-                       StateMeta{cfg_.box, record_.z_base, scene_.resolved_toml()});
+                       StateMeta{cfg_.box, record_.theta_deg, record_.z_base, scene_.resolved_toml()});
     write_text_atomic(dir_ + "/summary.json", r.summary.dump(2) + "\n");
   }
   return r;
@@ -260,6 +261,7 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   std::unique_ptr<Progress> progress;
   if (opt_.progress) progress = std::make_unique<Progress>(scene_.num("output.progress_interval"), quiet_);
   Runner runner(e, cfg_.stages, progress.get());
+  runner.set_chute(record_.theta_deg, record_.z_base);
   std::vector<const Checkpointable*> all;
   for (auto& o : observers_) {
     runner.add(o.get());
@@ -271,7 +273,7 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   }
   if (checkpoint_) {
     const RunRecord& old = checkpoint_->run();
-    runner.set_position({static_cast<std::size_t>(old.stage), old.stage_start_step, old.stage_end});
+    runner.set_position({static_cast<std::size_t>(old.stage), old.stage_start_step, old.stage_end, old.theta_deg});
     checkpoint_.reset();  // closes the file: pruning may delete it
   }
   const std::size_t n_base = e.grains().count_fixed();
@@ -296,7 +298,9 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   try {
     const SignalStop signals(opt_.stop_on_signal && !stop);
     outcome = runner.run(stop ? stop : opt_.stop_on_signal ? &g_stop : nullptr);
+    record_.theta_deg = runner.position().theta_deg;
   } catch (const HealthError& x) {
+    record_.theta_deg = runner.position().theta_deg;
     return stopped_by_health(x.what());
   }
   if (steps_done_) steps_done_(outcome);
@@ -327,7 +331,7 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   if (summary_hook_) summary_hook_(r.summary);
   if (opt_.folder) {
     if (opt_.final_state && scene_.boolean("output.final_state"))
-      write_state_atomic(dir_ + "/final_state.h5", e.state(), StateMeta{cfg_.box, record_.z_base, scene_.resolved_toml()});
+      write_state_atomic(dir_ + "/final_state.h5", e.state(), StateMeta{cfg_.box, record_.theta_deg, record_.z_base, scene_.resolved_toml()});
     write_text_atomic(dir_ + "/summary.json", r.summary.dump(2) + "\n");
   }
   if (r.summary.contains("health")) {

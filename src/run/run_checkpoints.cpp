@@ -22,6 +22,7 @@ void RunCheckpoints::write(const RunnerPosition& p) {
   r.stage = static_cast<std::int64_t>(p.stage);
   r.stage_start_step = p.stage_start_step;
   r.stage_end = p.stage_end;
+  r.theta_deg = p.theta_deg;
   const std::string file = dir_ + "/" + checkpoint_file_name(e_.step());
   try {
     std::error_code ec;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <ctime>
 
+#include "chute/incline.hpp"
+
 namespace chute {
 
 namespace {
@@ -27,9 +29,9 @@ double Runner::total_time() const {
 }
 
 Snapshot Runner::snapshot() const {
-  Snapshot s = e_.snapshot(pos_.stage < stages_.size() ? stages_[pos_.stage].name : "end");
-  s.measuring = pos_.stage < stages_.size() && stages_[pos_.stage].measure;
-  return s;
+  const bool in_stage = pos_.stage < stages_.size();
+  return Snapshot{e_.view(), pos_.theta_deg, z_base_, in_stage ? stages_[pos_.stage].name : "end",
+                  in_stage && stages_[pos_.stage].measure};
 }
 
 RunOutcome Runner::run(const std::atomic<bool>* stop) {
@@ -57,7 +59,8 @@ RunOutcome Runner::run(const std::atomic<bool>* stop) {
   for (; pos_.stage < stages_.size(); ++pos_.stage) {
     const Stage& st = stages_[pos_.stage];
     if (!resumed_) {  // a resumed stage has begun: its angle and forces are in the state
-      e_.set_theta(st.theta_deg);
+      tilt(e_, st.theta_deg);
+      pos_.theta_deg = st.theta_deg;
       pos_.stage_start_step = e_.step();
       const Snapshot s = snapshot();
       for (auto* o : observers_) o->stage_begin(s);

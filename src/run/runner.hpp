@@ -21,6 +21,7 @@ struct RunnerPosition {  // where in the protocol the run is (saved in checkpoin
   std::size_t stage = 0;
   std::int64_t stage_start_step = 0;
   std::vector<std::string> stage_end;  // how each finished stage ended
+  double theta_deg = 0.0;  // the chute's inclination now: the current stage's, once it has begun
 };
 
 // Called at a step boundary inside a stage (after its stage_begin, before the next step), so
@@ -42,6 +43,12 @@ class Runner {
   void set_judge(StageJudge j, double check_interval) { judge_ = std::move(j); check_dt_ = check_interval; }
   // Continue from a checkpoint: the stage at p.stage has begun already (no stage_begin again).
   void set_position(RunnerPosition p) { pos_ = std::move(p); resumed_ = true; }
+  // The chute before the first stage begins: its inclination (that of the state the engine
+  // starts from) and its base height (z = 0 of profiles), both passed on in snapshots.
+  void set_chute(double theta_deg, double z_base) {
+    pos_.theta_deg = theta_deg;
+    z_base_ = z_base;
+  }
   // hook runs every interval_steps (global step multiples; 0 = never) and once when a stop
   // is requested.
   void set_checkpoint(CheckpointHook hook, std::int64_t interval_steps) {
@@ -55,7 +62,8 @@ class Runner {
 
   // Runs to the end (or until *stop becomes true, checked between steps).
   RunOutcome run(const std::atomic<bool>* stop = nullptr);
-  // Snapshot for observers; stage name and measuring flag filled from the current stage.
+  // Snapshot for observers: the engine's view with the chute's inclination and base height and
+  // the current stage's name and measuring flag.
   Snapshot snapshot() const;
 
  private:
@@ -66,6 +74,7 @@ class Runner {
   StageJudge judge_;
   double check_dt_ = 1.0;
   RunnerPosition pos_;
+  double z_base_ = 0.0;
   bool resumed_ = false;
   CheckpointHook checkpoint_;
   std::int64_t checkpoint_steps_ = 0;

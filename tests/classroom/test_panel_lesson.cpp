@@ -42,12 +42,14 @@ struct Panels {
       p.mu = mu[k];
       if (k < dt_scale.size()) p.dt *= dt_scale[k];
       e.set_model(p);
+      const SteadyFlow& f = flows.back();
       LiveOptions lo;
+      lo.theta_deg = 28.0;
+      lo.z_base = f.z_base;
       lo.dir = temp_dir("panel-" + std::to_string(k + 1));
       lo.read_stdin = false;
       lo.static_page = false;
       lo.name = "panel " + std::to_string(k + 1);
-      const SteadyFlow& f = flows.back();
       sessions.push_back(std::make_unique<LiveSession>(e, lo, fake_png, LayerEstimator(f.po.sampler, f.po.est),
                                                        ParadoxOptions{}));
     }

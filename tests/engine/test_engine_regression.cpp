@@ -5,8 +5,13 @@
 // variants the engine compiles; and a stored kinetic energy for one short run.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <map>
+#include <stdexcept>
+#include <string>
 
+#include "chute/incline.hpp"
 #include "chute/packing.hpp"
 #include "model/contact_time.hpp"
 #include "model/law.hpp"
@@ -216,7 +221,7 @@ TEST(EngineRegression, StoredKineticEnergyOfAShortRun) {
   ModelParams m = tu::model(2e4, 0.8, 0.5);
   m.dt = contact_time(2e4, 0.5, 0.8) / 40.0;
   Engine e(pile(11), box, m, tu::options(1, 0.2));
-  e.set_theta(24.0);
+  tilt(e, 24.0);
   e.advance(800);
   // Computed by this engine when the test was written (and equal, to round-off, to the
   // reference above); round-off across compilers and SIMD widths stays far below 1e-8.
@@ -231,23 +236,90 @@ TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
   const Box box{6.0, 6.0};
   ModelParams m = tu::model(2e4, 0.7, 0.5);
   m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
-  for (int threads : {2, 3}) {
+// (5 threads run oversubscribed on a 2-core machine.) `d` advances one step per call, so each
+// of its rebuilds runs before a call's team starts, by NeighborBuilder::build; `a` rebuilds
+// inside its team (build_in_team): the same list and split, the same bits.
+TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
+  const Box box{6.0, 6.0};
+  ModelParams m = tu::model(2e4, 0.7, 0.5);
+  m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
+  for (int threads : {2, 3, 5}) {
     Engine a(pile(5), box, m, tu::options(threads, 0.15)), b(pile(5), box, m, tu::options(threads, 0.15)),
-        c(pile(5), box, m, tu::options(threads, 0.15));
-    for (Engine* e : {&a, &b, &c}) e->set_theta(26.0);
+        c(pile(5), box, m, tu::options(threads, 0.15)), d(pile(5), box, m, tu::options(threads, 0.15));
+    for (Engine* e : {&a, &b, &c, &d}) tilt(*e, 26.0);
     a.advance(700);
     for (int k : {1, 99, 250, 350}) b.advance(k);
     c.advance(700);
+    for (int k = 0; k < 700; ++k) d.advance(1);
     ASSERT_GT(a.neighbor_builds(), 2) << "the runs must cross rebuilds";
+    ASSERT_EQ(a.neighbor_builds(), d.neighbor_builds());
     for (std::size_t i = 0; i < a.grains().size(); ++i) {
       ASSERT_EQ(a.grains().id[i], b.grains().id[i]);
+      ASSERT_EQ(a.grains().id[i], d.grains().id[i]);
       for (int k = 0; k < 3; ++k) {
         ASSERT_EQ(a.grains().x[i][k], b.grains().x[i][k]) << threads << " threads, grain " << i;
         ASSERT_EQ(a.grains().v[i][k], b.grains().v[i][k]) << threads << " threads, grain " << i;
         ASSERT_EQ(a.grains().x[i][k], c.grains().x[i][k]) << threads << " threads, grain " << i;
+        ASSERT_EQ(a.grains().x[i][k], d.grains().x[i][k]) << threads << " threads, grain " << i;
+        ASSERT_EQ(a.grains().w[i][k], d.grains().w[i][k]) << threads << " threads, grain " << i;
       }
     }
     EXPECT_EQ(a.energy().diss_normal, b.energy().diss_normal);
     EXPECT_EQ(a.energy().gravity_work, b.energy().gravity_work);
+    EXPECT_EQ(a.energy().diss_sliding, d.energy().diss_sliding);
+  }
+}
+
+// The step profile (CHUTELAB_STEP_PROFILE=1) reads clocks only: the same bits as without it,
+// and it accounts for every step of every thread and every rebuild.
+TEST(EngineThreads, StepProfileChangesNoBit) {
+  const Box box{6.0, 6.0};
+  ModelParams m = tu::model(2e4, 0.7, 0.5);
+  m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
+  Engine plain(pile(5), box, m, tu::options(2, 0.15));
+  ::setenv("CHUTELAB_STEP_PROFILE", "1", 1);
+  Engine timed(pile(5), box, m, tu::options(2, 0.15));
+  ::unsetenv("CHUTELAB_STEP_PROFILE");
+  ASSERT_EQ(plain.step_profile(), nullptr);
+  ASSERT_NE(timed.step_profile(), nullptr);
+  for (Engine* e : {&plain, &timed}) {
+    tilt(*e, 26.0);
+    e->advance(400);
+    e->advance_recording();
+  }
+  for (std::size_t i = 0; i < plain.grains().size(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(plain.grains().x[i][k], timed.grains().x[i][k]) << "grain " << i;
+  const StepProfile& p = *timed.step_profile();
+  ASSERT_EQ(p.threads.size(), 2u);
+  // 400 plain steps in teams; the record step runs outside them.
+  for (const auto& t : p.threads) {
+    EXPECT_EQ(t.steps, 400);
+    EXPECT_GT(t.force, 0.0);
+    EXPECT_GT(t.cpu_force, 0.0);
+  }
+  EXPECT_EQ(p.builds, timed.neighbor_builds() - 1);  // all but the constructor's
+  EXPECT_GE(p.team_builds, 1);
+  EXPECT_LE(p.team_builds, p.builds);
+}
+
+// A rebuild inside the team that fails (here: a grain with a non-finite position) ends every
+// thread's steps and reaches the caller as the builder's error, not as a crash.
+TEST(EngineThreads, FailedRebuildInsideTheTeamIsThrown) {
+  const Box box{6.0, 6.0};
+  ModelParams m = tu::model(2e4, 0.7, 0.5);
+  m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
+  Engine e(pile(5), box, m, tu::options(2, 0.15));
+  tilt(e, 26.0);
+  e.advance(10);
+  EngineState s = e.state();
+  std::size_t k = 0;
+  while (s.grains.fixed[k]) ++k;
+  s.grains.x[k] = Vec3(s.grains.x[k].x(), s.grains.x[k].y(), std::nan(""));
+  Engine broken(std::move(s), box, m, tu::options(2, 0.15));
+  try {
+    broken.advance(700);
+    FAIL() << "the rebuild with a non-finite position must fail";
+  } catch (const std::runtime_error& x) {
+    EXPECT_NE(std::string(x.what()).find("non-finite grain position"), std::string::npos) << x.what();
   }
 }

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <string>
 
+#include "chute/incline.hpp"
 #include "engine/engine.hpp"
 #include "io/checkpoint.hpp"
 #include "io/file_seal.hpp"
@@ -34,7 +35,7 @@ chute::Engine engine(double mu) {
   m.mu = mu;
   m.dt = 1e-3;
   chute::Engine e(std::move(g), chute::Box{6.0, 6.0}, m, chute::EngineOptions{});
-  e.set_theta(20);
+  chute::tilt(e, 20);
   e.advance(20);
   return e;
 }
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     r.scene_toml = "seed = 1\n[box]\nlx = 6.0\nly = 6.0\n";
     r.seed = 1;
     r.box = e.box();
+    r.theta_deg = 20.0;  // engine()'s
     r.stage = 1;
     r.stage_start_step = 10;
     r.stage_end = {"duration"};
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
     r.stage = 0;
     r.stage_end.clear();
     chute::write_checkpoint(cdir + "/" + tag + "-plain.h5", e.state(), r, {});
-    chute::write_state(sdir + "/" + tag + "-state.h5", e.state(), chute::StateMeta{e.box(), 0.5, r.scene_toml});
+    chute::write_state(sdir + "/" + tag + "-state.h5", e.state(), chute::StateMeta{e.box(), 20.0, 0.5, r.scene_toml});
     // The same checkpoint without its seal, prefixed "SEAL": fuzz_checkpoint seals it itself.
     const std::string plain = cdir + "/" + tag + "-observer.h5";
     std::ifstream in(plain, std::ios::binary);

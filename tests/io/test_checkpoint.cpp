@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 
+#include "chute/incline.hpp"
 #include "chute/packing.hpp"
 #include "engine/engine.hpp"
 #include "io/archive_h5.hpp"
@@ -41,7 +42,7 @@ Engine small_engine(int threads) {
   EngineOptions eo;
   eo.threads = threads;
   Engine e(std::move(g), box, m, eo);
-  e.set_theta(30.0);
+  tilt(e, 30.0);
   return e;
 }
 
@@ -103,6 +104,7 @@ RunRecord record_for(const Engine& e) {
   r.stage_start_step = e.step() / 2;
   r.stage_end = {"duration"};
   r.box = e.box();
+  r.theta_deg = 30.0;  // small_engine's
   r.z_base = 0.5;
   r.base_source = "built";
   r.base_build_s = 1.25;
@@ -123,7 +125,7 @@ TEST_P(CheckpointContinuation, ContinuesBitForBit) {
   Engine first = small_engine(threads);
   first.advance(300);
   CountingObserver obs("counter");
-  obs.observe(first.snapshot("x"));
+  obs.observe(Snapshot{first.view(), 30.0, 0.5, "x", false});
   const std::string file = dir + "/" + checkpoint_file_name(first.step());
   write_checkpoint(file, first.state(), record_for(first), {&obs});
 
@@ -141,7 +143,7 @@ TEST_P(CheckpointContinuation, ContinuesBitForBit) {
   EXPECT_TRUE(same_bytes(back.sum_z, obs.sum_z));
 
   Engine cont(std::move(r.state()), first.box(), first.model(), EngineOptions{NeighborOptions{}, threads});
-  cont.set_theta(30.0);
+  tilt(cont, 30.0);
   cont.advance(300);
   ASSERT_EQ(ref.step(), 600);
   // The neighbour list was rebuilt in between (so x_at_build and the build count matter).
@@ -248,7 +250,7 @@ TEST_F(CheckpointDamage, OtherFormatVersionIsRefused) {
 
 TEST_F(CheckpointDamage, StateFileIsNotACheckpoint) {
   Engine e = small_engine(1);
-  write_state(file, e.state(), StateMeta{e.box(), 0.0, ""});
+  write_state(file, e.state(), StateMeta{e.box(), 30.0, 0.0, ""});
   EXPECT_NE(refusal(file).find("truncated or incomplete"), std::string::npos) << refusal(file);  // unsealed
   seal_file(file);
   EXPECT_NE(refusal(file).find("not a ChuteLab checkpoint"), std::string::npos) << refusal(file);

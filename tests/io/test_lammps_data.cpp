@@ -116,7 +116,7 @@ TEST(LammpsData, ConvertRoundTripKeepsEveryGrain) {
   const Box box{8.0, 7.0};
   {
     Engine e(g, box, tu::model(1e5, 0.9, 0.5), tu::options());
-    write_state_atomic(dir + "/state.h5", e.state(), StateMeta{box, 0.0, ""});
+    write_state_atomic(dir + "/state.h5", e.state(), StateMeta{box, 0.0, 0.0, ""});
   }
   const EngineState before = read_state(dir + "/state.h5");
   ASSERT_EQ(chute::testing::run_chutelab("convert " + dir + "/state.h5 " + dir + "/g.data"), 0);

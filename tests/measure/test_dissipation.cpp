@@ -67,7 +67,7 @@ TEST(Dissipation, SpinningGrainDissipatesTheAnalyticFrictionWork) {
   EXPECT_NEAR(e.grains().w[i].z(), s.w0 - s.decel() * T, 1e-4 * s.w0);
   EXPECT_LT(e.grains().v[i].norm(), 1e-9);
   // Each contact reports the instantaneous power μ F_n r ω sin α, and is sliding.
-  const Snapshot snap = e.snapshot("spin");
+  const EngineView snap = e.view();
   ASSERT_EQ(snap.contacts->size(), 4u);
   const double w = e.grains().w[i].z();
   const double cos_a = 1.0 / std::sqrt(1 + s.tan_alpha * s.tan_alpha);

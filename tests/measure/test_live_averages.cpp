@@ -38,6 +38,8 @@ TEST(LiveAverages, LiveReportsTheProfileModulesNumbersOfTheSameSnapshot) {
   ASSERT_TRUE(f.engine) << "the shared steady-flow run failed";
   const std::string dir = temp_dir("live-averages");
   LiveOptions lo;
+  lo.theta_deg = 28.0;
+  lo.z_base = f.z_base;
   lo.dir = dir;
   lo.frame_interval = 0.5;
   lo.duration = 3.0;
@@ -47,7 +49,7 @@ TEST(LiveAverages, LiveReportsTheProfileModulesNumbersOfTheSameSnapshot) {
   ASSERT_EQ(session.run(), 0);
   const auto j = read_json(dir + "/live.json");
   // The last frame is the engine's last (recorded) step: give that snapshot to the profile module.
-  Snapshot s = session.engine().snapshot("live");
+  Snapshot s = session.snapshot();
   s.measuring = true;
   ProfileObserver profiles(f.po, nullptr);
   profiles.observe(s);
@@ -75,8 +77,7 @@ TEST(LiveAverages, AWindowOfSnapshotsIsTheProfileModulesAverageWithItsErrors) {
   for (int k = 0; k < n; ++k) {
     f.engine->advance(40);
     f.engine->advance_recording();
-    Snapshot s = f.engine->snapshot("measure");
-    s.measuring = true;
+    const Snapshot s = f.measuring();
     profiles.observe(s);
     window.add(s);
     mean_instant_T += est.instant(s).T / n;
@@ -101,8 +102,7 @@ TEST(LiveAverages, AWindowOfSnapshotsIsTheProfileModulesAverageWithItsErrors) {
   for (int k = 0; k < 12; ++k) {
     f.engine->advance(40);
     f.engine->advance_recording();
-    Snapshot s = f.engine->snapshot("measure");
-    s.measuring = true;
+    const Snapshot s = f.measuring();
     pooled = rolling.add(s);
     if (k >= 4) last8.observe(s);
   }
@@ -126,6 +126,8 @@ TEST(LiveSession, ResetPutsTheGrainsBackWithTheClockRunningOn) {
     return make_engine(init, f.cfg, 1);
   };
   LiveOptions lo;
+  lo.theta_deg = 28.0;
+  lo.z_base = f.z_base;
   lo.dir = temp_dir("live-reset");
   lo.read_stdin = false;
   lo.static_page = false;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "chute/incline.hpp"
 #include "run/configure.hpp"
 #include "run/run.hpp"
 #include "measure/health.hpp"
@@ -61,9 +62,7 @@ std::unique_ptr<Engine> small_engine(const std::vector<std::string>& sets) {
   }());
   const ChuteConfig c = chute_config(s);
   InitialState init = prepare_initial_state(s, c, 1, [](const std::string&) {});
-  auto e = std::make_unique<Engine>(std::move(init.grains), c.box, c.model, tu::options(1));
-  e->set_z_base(init.z_base);
-  return e;
+  return std::make_unique<Engine>(std::move(init.grains), c.box, c.model, tu::options(1));
 }
 }  // namespace
 
@@ -72,7 +71,7 @@ class FrictionRange : public ::testing::Test {
   // Sliding fraction, and checks of the Coulomb law on every contact, after flowing at 30°.
   static double sliding_fraction(double mu) {
     auto e = small_engine({"contact.mu=" + std::to_string(mu)});
-    e->set_theta(26.0);
+    tilt(*e, 26.0);
     e->advance(static_cast<std::int64_t>(3.0 / e->model().dt));
     double sliding = 0, n = 0;
     for (int k = 0; k < 40; ++k) {
@@ -243,9 +242,7 @@ TEST(Extremes, GrainFiredIntoThePileDoesNotTunnel) {
   for (std::size_t i = 0; i < st.grains.size(); ++i)
     if (!st.grains.fixed[i] && st.grains.x[i].z() > st.grains.x[top].z()) top = i;
   st.grains.v[top] = Vec3(0, 0, -100.0);
-  const double z_base = e->z_base();
   Engine f(std::move(st), e->box(), e->model(), tu::options(1));
-  f.set_z_base(z_base);
   HealthConfig hc;
   hc.interval = 20;
   hc.max_overlap = 0.25;
@@ -253,7 +250,7 @@ TEST(Extremes, GrainFiredIntoThePileDoesNotTunnel) {
   for (int k = 0; k < 300; ++k) {
     f.advance(19);
     f.advance_recording();
-    ASSERT_NO_THROW(health.observe(f.snapshot("fire")));
+    ASSERT_NO_THROW(health.observe(Snapshot{f.view(), 0.0, 0.0, "fire", false}));
   }
   for (std::size_t i = 0; i < f.grains().size(); ++i)
     if (!f.grains().fixed[i]) {
