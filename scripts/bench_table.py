@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Markdown tables of a `chutelab bench` result (bench.json), as in docs/performance.md.
 
-usage: python3 scripts/bench_table.py bench.json
+usage: python3 scripts/bench_table.py bench.json            all tables of one run
+       python3 scripts/bench_table.py A.json B.json ...    the per-repeat ratios of several runs side by side
 """
 import json
 import sys
@@ -19,7 +20,7 @@ def main(path):
           f"medians; load average {la.get('start')} at the start, {la.get('end')} at the end; "
           f"{d.get('total_wall_s', 0):.0f} s in all).")
     m = d.get("machine", {})
-    print(f"Machine: {m.get('cpu_model')}, {m.get('logical_cores')} cores. Versions: "
+    print(f"Machine: {machine(d)}. Versions: "
           + ", ".join(f"{k} {val}" for k, val in v.items()) + ".\n")
     print("| workload | code | thr/proc | M particle-steps/s | τ per s | vs LAMMPS | M p-steps per CPU s "
           "| vs LAMMPS (CPU) | spread | peak RSS MB |")
@@ -59,7 +60,49 @@ def main(path):
         print(f"| {wname} | {s} | {e} | {g} | {k} |")
 
 
+def machine(d):
+    m = d.get("machine", {})
+    fam = f", family {m['cpu_family']} model {m['cpu_model_number']}" if "cpu_family" in m else ""
+    avx = "" if "avx512" not in m else (", AVX-512" if m["avx512"] else ", no AVX-512")
+    return f"{m.get('cpu_model')}{fam}{avx}, {m.get('logical_cores')} cores"
+
+
+def spread(x):
+    return "-" if not x else f"{x['median']:.2f}× [{x['min']:.2f}–{x['max']:.2f}]"
+
+
+SUMMARY = [("chutelab_vs_lammps_1", "ChuteLab / LAMMPS, 1 core"), ("chutelab_speedup_1_to_2", "ChuteLab 1 → 2 threads"),
+           ("lammps_speedup_1_to_2", "LAMMPS 1 → 2 processes"), ("chutelab_vs_lammps_2", "ChuteLab 2 thr / LAMMPS 2 proc")]
+
+
+def side_by_side(paths):
+    runs = [json.load(open(p)) for p in paths]
+    names = [chr(ord("A") + k) for k in range(len(runs))]
+    for n, d, p in zip(names, runs, paths):
+        la = d.get("load_average", {})
+        short = min(w.get("summary", {}).get("shortest_run_s", 0) for w in d["workloads"].values())
+        print(f"- run {n} ({p}): {d.get('date')}, {d.get('repeats')} repeats, shortest timed run {short:.1f} s, "
+              f"load average {la.get('start')} → {la.get('end')}, {d.get('total_wall_s', 0):.0f} s; {machine(d)}")
+    print("\nMedian over the repeats of the ratio within one repeat [lowest–highest]:\n")
+    print("| workload | figure | " + " | ".join(f"run {n}" for n in names) + " |")
+    print("|---|---|" + "---|" * len(runs))
+    for wname in runs[0]["workloads"]:
+        for key, label in SUMMARY:
+            cells = [spread(d["workloads"].get(wname, {}).get("summary", {}).get(key)) for d in runs]
+            print(f"| {wname} | {label} | " + " | ".join(cells) + " |")
+    print()
+    print("| workload | KE check ChuteLab vs LAMMPS (max rel. diff.) | " + " | ".join(f"run {n}" for n in names) + " |")
+    print("|---|---|" + "---|" * len(runs))
+    for wname in runs[0]["workloads"]:
+        cells = [f"{d['workloads'][wname]['ke_check']['chutelab_vs_lammps']['max_rel_diff']:.1e}"
+                 if "chutelab_vs_lammps" in d["workloads"][wname].get("ke_check", {}) else "-" for d in runs]
+        print(f"| {wname} | over the first {runs[0]['settings'].get('ke_check_steps', 1000)} steps | " + " | ".join(cells) + " |")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) < 2:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    if len(sys.argv) == 2:
+        main(sys.argv[1])
+    else:
+        side_by_side(sys.argv[1:])

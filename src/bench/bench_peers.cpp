@@ -154,35 +154,19 @@ void parse_lammps_log(const std::string& text, TimedRun& r) {
 
 }  // namespace
 
-Peer find_peer(const std::string& code, bool install, const LogFn& log) {
+Peer find_peer(const std::string& code) {
   Peer p;
   p.code = code;
   p.package = code;  // Debian: lammps, liggghts
   const std::string bin = code == "lammps" ? "lmp" : "liggghts";
   p.binary = which(bin);
-  if (p.binary.empty() && install) {
-    const bool root = ::geteuid() == 0;
-    if (!root && which("sudo").empty()) {
-      p.note = "not installed, and not root (no sudo) to install Debian package " + p.package;
-    } else {
-      const std::string pre = root ? "" : "sudo -n ";
-      log("installing " + p.package + " (apt-get install --no-install-recommends) ...");
-      const std::string cmd = "DEBIAN_FRONTEND=noninteractive " + pre + "apt-get install -y -qq --no-install-recommends " +
-                              p.package + " >/dev/null 2>&1 || (" + pre + "apt-get update -qq >/dev/null 2>&1 && " +
-                              "DEBIAN_FRONTEND=noninteractive " + pre + "apt-get install -y -qq --no-install-recommends " +
-                              p.package + " >/dev/null 2>&1)";
-      if (std::system(cmd.c_str()) != 0) p.note = "apt-get install " + p.package + " failed";
-      p.binary = which(bin);
-    }
-  } else if (p.binary.empty()) {
-    p.note = bin + " not on PATH (and --no-install given)";
+  if (!p.available()) {
+    p.note = bin + " not on PATH (the bench never installs it: apt-get install --no-install-recommends " +
+             p.package + ")";
+    return p;
   }
-  if (p.available()) {
-    p.version = command_output("dpkg-query -W -f='${Version}' " + p.package);
-    if (p.version.empty()) p.version = "unknown (not a Debian package)";
-  } else if (p.note.empty()) {
-    p.note = bin + " not found after installing " + p.package;
-  }
+  p.version = command_output("dpkg-query -W -f='${Version}' " + p.package);
+  if (p.version.empty()) p.version = "unknown (not a Debian package)";
   return p;
 }
 

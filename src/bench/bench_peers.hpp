@@ -1,6 +1,6 @@
 #pragma once
 // Running the benchmark's codes as child processes: LAMMPS and LIGGGHTS from the input templates
-// in bench/, and ChuteLab's own timed worker. Finds (and if asked installs) the peers.
+// in bench/, and ChuteLab's own timed worker. Finds the peers on PATH (never installs them).
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -34,9 +34,9 @@ struct Peer {
   bool available() const { return !binary.empty(); }
 };
 
-// Looks the peer up on PATH; when missing and install is true, runs
-// apt-get install --no-install-recommends (as root, or with sudo -n).
-Peer find_peer(const std::string& code, bool install, const LogFn& log);
+// Looks the peer up on PATH (lmp: Debian package lammps; liggghts: liggghts); a missing one is
+// unavailable, with a note saying which package provides it.
+Peer find_peer(const std::string& code);
 
 struct TimedRun {
   bool ok = false;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,8 @@ namespace {
 struct Machine {
   std::string cpu;
   int logical = 0, physical = 0;
+  int family = -1, model = -1;  // /proc/cpuinfo "cpu family" and "model": which chip the figures come from
+  bool avx512 = false;          // avx512f among the flags (the packed touch test and neighbour scan)
 };
 
 Machine machine() {
@@ -41,6 +44,9 @@ Machine machine() {
   for (std::string line; std::getline(f, line);) {
     auto val = [&] { const auto c = line.find(':'); return c == std::string::npos ? "" : line.substr(c + 2); };
     if (line.rfind("model name", 0) == 0 && m.cpu.empty()) m.cpu = val();
+    if (line.rfind("cpu family", 0) == 0 && m.family < 0) m.family = std::atoi(val().c_str());
+    if (line.rfind("model\t", 0) == 0 && m.model < 0) m.model = std::atoi(val().c_str());
+    if (line.rfind("flags", 0) == 0 && line.find(" avx512f") != std::string::npos) m.avx512 = true;
     if (line.rfind("physical id", 0) == 0) phys = val();
     if (line.rfind("core id", 0) == 0) cores.emplace(phys, val());
     if (line.rfind("processor", 0) == 0) ++m.logical;
@@ -91,14 +97,43 @@ json ke_compare(const TimedRun& a, const TimedRun& ref, std::int64_t up_to) {
 
 using Key = std::tuple<std::string, std::string, int>;  // workload, code, threads
 
+// Median and range of one figure over the repeats (a ratio: of runs of the same repeat, which
+// ran next to each other).
+struct Spread {
+  double median = 0, min = 0, max = 0;
+  int n = 0;
+  double rel() const { return median > 0 ? (max - min) / median : 0.0; }
+  json to_json() const { return {{"median", median}, {"min", min}, {"max", max}, {"spread", rel()}, {"repeats", n}}; }
+  std::string text() const {
+    if (n == 0) return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.2fx [%.2f-%.2f]", median, min, max);
+    return b;
+  }
+};
+
+Spread spread_of(const std::vector<double>& v) {
+  Spread s;
+  if (v.empty()) return s;
+  s.median = median(v);
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  s.n = static_cast<int>(v.size());
+  return s;
+}
+
 // One `chutelab bench`: its settings, the codes found, the workloads' states and the timed runs.
 struct BenchStudy {
   explicit BenchStudy(const BenchArgs& args) : a(args) {}
   int run();
   bool select_codes();       // false: an unknown code
   bool prepare_workloads();  // false: none selected
+  void calibrate();          // the steps of every run, from a short pilot run of each
   void time_runs();          // repeat { workload { threads { codes, rotated } } }
+  TimedRun timed_run(const BenchWorkload& w, const std::string& c, int t, std::int64_t nsteps, const std::string& tag);
+  double rate(const TimedRun& r) const { return r.ok ? double(r.grains) * double(r.steps) / r.wall_s : 0.0; }
   json workload_results(const BenchWorkload& w);  // and its rows of the table
+  json workload_summary(const BenchWorkload& w);  // the ratios per repeat, with their spread
 
   static void log(const std::string& m) {
     std::printf("%s\n", m.c_str());
@@ -114,8 +149,10 @@ struct BenchStudy {
   std::vector<BenchWorkload> ws;
   std::map<std::string, std::string> data, scene_file;
   std::map<std::string, BenchPhysics> phys;
-  std::map<std::string, std::int64_t> steps;
+  std::map<std::string, std::int64_t> steps;  // the workload's default (and --quick) steps
+  std::map<Key, std::int64_t> run_steps;      // calibrated: each run lasts min_seconds or more
   std::map<Key, std::vector<TimedRun>> runs;
+  json pilots = json::object();
   const std::string obs_code = "chutelab+observers";
   // Output cost, on top of the observers: VTU files and PNG pictures, measured separately.
   const std::string vtu_code = "chutelab+vtu", png_code = "chutelab+png";
@@ -133,7 +170,7 @@ bool BenchStudy::select_codes() {
       std::fprintf(stderr, "error: unknown code '%s' (allowed: chutelab, lammps, liggghts)\n", c.c_str());
       return false;
     }
-    Peer p = find_peer(c, !a.no_install, log);
+    Peer p = find_peer(c);
     if (!p.available()) {
       log("skipping " + c + ": " + p.note);
       skipped[c] = p.note;
@@ -169,6 +206,44 @@ bool BenchStudy::prepare_workloads() {
   return true;
 }
 
+TimedRun BenchStudy::timed_run(const BenchWorkload& w, const std::string& c, int t, std::int64_t nsteps,
+                               const std::string& tag) {
+  if (c.rfind("chutelab", 0) == 0) {
+    const BenchOutput o = c == obs_code   ? BenchOutput::Observers
+                          : c == vtu_code ? BenchOutput::Vtu
+                          : c == png_code ? BenchOutput::Png
+                                          : BenchOutput::None;
+    return run_chutelab(scene_file[w.name], nsteps, w.ke_every, t, o, work, tag, a.timeout_s, a.omp_wait_policy,
+                        a.output_frames);
+  }
+  return run_peer(peers[c], bdir + "/" + c + ".in", phys[w.name], data[w.name], nsteps, w.ke_every, t, work, tag,
+                  a.timeout_s, a.mpi_args);
+}
+
+// A pilot run of the workload's default length per code and thread count gives its speed; the
+// timed runs then last min_seconds or a little more (never fewer steps than the default). The
+// output-cost runs take ChuteLab's steps, so that their extra time is the output's.
+void BenchStudy::calibrate() {
+  for (const auto& w : ws)
+    for (int t : a.threads)
+      for (const auto& c : codes) {
+        std::int64_t n = steps[w.name];
+        if (!a.quick && a.min_seconds > 0) {
+          const TimedRun r = timed_run(w, c, t, n, w.name + "-" + c + "-" + std::to_string(t) + "-pilot");
+          if (r.ok && r.wall_s > 0) {
+            const double want = 1.05 * a.min_seconds / r.wall_s * double(r.steps);
+            n = std::max(n, static_cast<std::int64_t>(std::ceil(want / double(w.ke_every))) * w.ke_every);
+          }
+          pilots[w.name][c][std::to_string(t)] = {{"ok", r.ok}, {"steps", r.steps}, {"wall_s", r.wall_s}};
+          char line[200];
+          std::snprintf(line, sizeof line, "  pilot %-17s %-9s %d thr/proc: %.2f s for %lld steps -> %lld steps per run",
+                        w.name.c_str(), c.c_str(), t, r.wall_s, static_cast<long long>(r.steps), static_cast<long long>(n));
+          log(line);
+        }
+        run_steps[{w.name, c, t}] = n;
+      }
+}
+
 void BenchStudy::time_runs() {
   for (int rep = 0; rep < repeats; ++rep)
     for (const auto& w : ws)
@@ -179,23 +254,12 @@ void BenchStudy::time_runs() {
         std::rotate(order.begin(), order.begin() + (rep + t) % order.size(), order.end());
         for (const auto& c : order) {
           const std::string tag = w.name + "-" + c + "-" + std::to_string(t) + "-r" + std::to_string(rep + 1);
-          TimedRun r;
-          if (c.rfind("chutelab", 0) == 0) {
-            const BenchOutput o = c == obs_code   ? BenchOutput::Observers
-                                  : c == vtu_code ? BenchOutput::Vtu
-                                  : c == png_code ? BenchOutput::Png
-                                                  : BenchOutput::None;
-            r = run_chutelab(scene_file[w.name], steps[w.name], w.ke_every, t, o, work, tag, a.timeout_s,
-                             a.omp_wait_policy, a.output_frames);
-          } else {
-            r = run_peer(peers[c], bdir + "/" + c + ".in", phys[w.name], data[w.name], steps[w.name], w.ke_every, t,
-                         work, tag, a.timeout_s, a.mpi_args);
-          }
+          const std::string base = c.rfind("chutelab", 0) == 0 ? "chutelab" : c;
+          const TimedRun r = timed_run(w, c, t, run_steps[{w.name, base, t}], tag);
           char line[300];
           if (r.ok)
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s",
-                          rep + 1, repeats, w.name.c_str(), c.c_str(), t, r.wall_s,
-                          double(r.grains) * double(r.steps) / r.wall_s / 1e6);
+                          rep + 1, repeats, w.name.c_str(), c.c_str(), t, r.wall_s, rate(r) / 1e6);
           else
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: FAILED (%s; log %s)", rep + 1, repeats,
                           w.name.c_str(), c.c_str(), t, r.error.c_str(), r.log_file.c_str());
@@ -203,7 +267,45 @@ void BenchStudy::time_runs() {
           runs[{w.name, c, t}].push_back(r);
         }
       }
+}
 
+// Per workload: ChuteLab against LAMMPS on one core, each code's speed-up from 1 to the most
+// threads/processes, and ChuteLab against LAMMPS there, each from the runs of one repeat (which
+// ran next to each other), as median and range over the repeats.
+json BenchStudy::workload_summary(const BenchWorkload& w) {
+  const int lo = a.threads.front(), hi = max_threads;
+  auto per_repeat = [&](const std::string& c1, int t1, const std::string& c2, int t2) {
+    std::vector<double> v;
+    const auto i1 = runs.find({w.name, c1, t1}), i2 = runs.find({w.name, c2, t2});
+    if (i1 == runs.end() || i2 == runs.end()) return v;
+    for (std::size_t k = 0; k < std::min(i1->second.size(), i2->second.size()); ++k) {
+      const double r1 = rate(i1->second[k]), r2 = rate(i2->second[k]);
+      if (r1 > 0 && r2 > 0) v.push_back(r1 / r2);
+    }
+    return v;
+  };
+  const std::string N = std::to_string(hi);
+  const Spread per_core = spread_of(per_repeat("chutelab", lo, "lammps", lo));
+  const Spread up_c = spread_of(per_repeat("chutelab", hi, "chutelab", lo));
+  const Spread up_l = spread_of(per_repeat("lammps", hi, "lammps", lo));
+  const Spread at_n = spread_of(per_repeat("chutelab", hi, "lammps", hi));
+  json j;
+  j["chutelab_vs_lammps_" + std::to_string(lo)] = per_core.to_json();
+  if (hi != lo) {
+    j["chutelab_speedup_" + std::to_string(lo) + "_to_" + N] = up_c.to_json();
+    j["lammps_speedup_" + std::to_string(lo) + "_to_" + N] = up_l.to_json();
+    j["chutelab_vs_lammps_" + N] = at_n.to_json();
+  }
+  double shortest = 1e300;
+  for (const auto& [k, v] : runs)
+    if (std::get<0>(k) == w.name)
+      for (const auto& r : v)
+        if (r.ok) shortest = std::min(shortest, r.wall_s);
+  j["shortest_run_s"] = shortest < 1e300 ? shortest : 0.0;
+  std::printf("%-17s %-24s %-24s %-24s %-24s %6.1f s\n", w.name.c_str(), per_core.text().c_str(),
+              hi != lo ? up_c.text().c_str() : "-", hi != lo ? up_l.text().c_str() : "-",
+              hi != lo ? at_n.text().c_str() : "-", j["shortest_run_s"].get<double>());
+  return j;
 }
 
 json BenchStudy::workload_results(const BenchWorkload& w) {
@@ -212,7 +314,8 @@ json BenchStudy::workload_results(const BenchWorkload& w) {
   jw["data_file"] = data[w.name];
   jw["grains"] = phys[w.name].grains;
   jw["frozen"] = phys[w.name].frozen;
-  jw["steps_per_run"] = steps[w.name];
+  for (const auto& c : codes)
+    for (int t : a.threads) jw["steps_per_run"][c][std::to_string(t)] = run_steps[{w.name, c, t}];
   const BenchPhysics& ph = phys[w.name];
   jw["physics"] = {{"k_n", ph.k_n}, {"k_t", ph.k_t}, {"gamma_n_per_mass", ph.gamma_n}, {"gamma_t", ph.gamma_t},
                    {"mu", ph.mu}, {"dt", ph.dt}, {"theta_deg", ph.theta_deg}, {"peer_skin", ph.skin}};
@@ -306,7 +409,7 @@ json BenchStudy::workload_results(const BenchWorkload& w) {
       const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, jr.value("frames", std::int64_t(1))));
       jw[c == vtu_code ? "vtu_s_per_frame" : "png_s_per_frame"] = per;
       std::printf("%-17s one %s costs %.3f s of %s time (%.0f steps' worth)\n", w.name.c_str(), what, per, basis,
-                  per / base * double(steps[w.name]));
+                  per / base * double(run_steps[{w.name, "chutelab", cost_threads}]));
     }
   }
   // Same physics: kinetic energy of the first repeat at 1 thread/process, against LAMMPS.
@@ -335,27 +438,34 @@ json BenchStudy::workload_results(const BenchWorkload& w) {
 
 int BenchStudy::run() {
   const auto t_start = std::chrono::steady_clock::now();
-  repeats = a.repeats > 0 ? a.repeats : (a.quick ? 1 : 3);
+  repeats = a.repeats > 0 ? a.repeats : (a.quick ? 1 : 5);
   cache = a.cache_dir.empty() ? default_cache_dir() + "/bench" : a.cache_dir;
   work = a.work_dir.empty() ? (fs::temp_directory_path() / "chutelab-bench").string() : a.work_dir;
   fs::create_directories(work);
   bdir = bench_dir();
   const Machine mach = machine();
   max_threads = *std::max_element(a.threads.begin(), a.threads.end());
-  log("chutelab bench" + std::string(a.quick ? " --quick" : "") + ": " + mach.cpu + ", " +
-      std::to_string(mach.logical) + " logical / " + std::to_string(mach.physical) + " physical cores; " +
+  log("chutelab bench" + std::string(a.quick ? " --quick" : "") + ": " + mach.cpu + " (family " +
+      std::to_string(mach.family) + " model " + std::to_string(mach.model) + (mach.avx512 ? ", AVX-512" : ", no AVX-512") +
+      "), " + std::to_string(mach.logical) + " logical / " + std::to_string(mach.physical) + " physical cores; " +
       std::to_string(repeats) + " repeat(s); load average " + std::to_string(load_average()));
+  const char* quick_note = "--quick is a smoke check: its runs are short and single, its figures are not for comparison";
+  if (a.quick) log(quick_note);
   const double load_start = load_average();
 
   cost_threads = a.threads.front();
   if (!select_codes() || !prepare_workloads()) return 2;
+  calibrate();
   time_runs();
 
   json out;
   out["date"] = now_iso();
   out["quick"] = a.quick;
   out["repeats"] = repeats;
-  out["machine"] = {{"cpu_model", mach.cpu}, {"logical_cores", mach.logical}, {"physical_cores", mach.physical}};
+  out["machine"] = {{"cpu_model", mach.cpu}, {"cpu_family", mach.family}, {"cpu_model_number", mach.model},
+                    {"avx512", mach.avx512}, {"logical_cores", mach.logical}, {"physical_cores", mach.physical}};
+  if (a.quick) out["quick_note"] = quick_note;
+  out["pilots"] = pilots;
   out["versions"] = {{"chutelab", CHUTELAB_VERSION}, {"compiler", __VERSION__}};
   for (auto& [c, p] : peers) out["versions"][c] = p.version;
   out["skipped"] = skipped;
@@ -363,10 +473,18 @@ int BenchStudy::run() {
   out["note"] = "particle-steps count every grain, frozen base included (as LAMMPS counts atoms); "
                 "medians over repeats; ratio_to_lammps compares the same number of threads/processes";
   out["settings"] = {{"omp_wait_policy", a.omp_wait_policy}, {"mpi_args", a.mpi_args},
-                     {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale}};
+                     {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale},
+                     {"min_seconds", a.quick ? 0.0 : a.min_seconds}};
   std::printf("\n%-17s %-18s %4s %14s %10s %9s %9s %9s %12s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
               "spread", "vs LAMMPS", "RSS MB", "M p-st/CPU-s", "(vs LMP)");
   for (const auto& w : ws) out["workloads"][w.name] = workload_results(w);
+  const std::string N = std::to_string(max_threads), lo = std::to_string(a.threads.front());
+  std::printf("\nper repeat (runs of one repeat ran next to each other): median [min-max] over %d repeat(s)\n", repeats);
+  std::printf("%-17s %-24s %-24s %-24s %-24s %8s\n", "workload", ("ChuteLab/LAMMPS " + lo).c_str(),
+              ("ChuteLab " + lo + " -> " + N).c_str(), ("LAMMPS " + lo + " -> " + N).c_str(),
+              ("ChuteLab/LAMMPS " + N).c_str(), "shortest");
+  for (const auto& w : ws) out["workloads"][w.name]["summary"] = workload_summary(w);
+  if (a.quick) std::printf("%s\n", quick_note);
   out["total_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   {
     const std::string tmp = a.out + ".tmp";

@@ -14,10 +14,13 @@ struct BenchArgs {
   std::vector<std::string> codes = {"chutelab", "lammps", "liggghts"};
   std::vector<std::string> workloads;
   std::vector<int> threads = {1, 2};
-  int repeats = 0;  // 0: 3 (1 with --quick)
+  int repeats = 0;  // 0: 5 (1 with --quick)
+  // Every timed run lasts at least this long (its steps set from a short pilot run of the same
+  // code and thread count); not with --quick, whose figures are a smoke check only.
+  double min_seconds = 10.0;
   double steps_scale = 1.0;
   double peer_skin = 0.0;  // 0: the same skin as ChuteLab's scene
-  bool no_install = false;
+  bool no_install = false;  // accepted for old scripts: the bench never installs a peer
   bool observers = true;
   int output_frames = 10;  // VTU / PNG frames over an output-cost run
   double timeout_s = 600;

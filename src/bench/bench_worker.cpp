@@ -113,6 +113,18 @@ int bench_worker(const WorkerArgs& a) {
       j["touching_pairs"] = touching;
     }
     j["engine_bytes"] = double(e.memory_bytes());
+    if (const StepProfile* p = e.step_profile()) {  // CHUTELAB_STEP_PROFILE=1: where the steps' time went
+      nlohmann::json jp;
+      jp["outside_s"] = p->outside_s;
+      jp["teams"] = p->teams;
+      jp["builds"] = p->builds;
+      jp["team_builds"] = p->team_builds;
+      for (const auto& t : p->threads)
+        jp["threads"].push_back({{"steps", t.steps}, {"force_s", t.force}, {"update_s", t.update},
+                                 {"halo_wait_s", t.halo_wait}, {"barrier_s", t.barrier}, {"rebuild_s", t.rebuild},
+                                 {"cpu_force_s", t.cpu_force}, {"cpu_update_s", t.cpu_update}});
+      j["step_profile"] = jp;
+    }
     j["rss_growth_kb"] = double(rss1 - rss0);
     j["peak_rss_kb"] = ru.ru_maxrss;
     auto names = nlohmann::json::array();

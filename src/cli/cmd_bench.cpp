@@ -10,18 +10,19 @@ namespace chute {
 void add_bench_commands(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   auto* b = app.add_subcommand("bench", "Benchmark ChuteLab against LAMMPS and LIGGGHTS (writes bench.json)");
-  b->add_flag("--quick", a->quick, "One short repeat of each run (finishes within minutes)");
+  b->add_flag("--quick", a->quick, "One short repeat of each run: a smoke check, its figures are not for comparison");
   b->add_option("--out,-o", a->out, "Result file (default bench.json)");
   b->add_option("--codes", a->codes, "Codes to run (chutelab lammps liggghts)")->delimiter(',');
   b->add_option("--workloads", a->workloads, "Workloads (lammps_chute paper_h20_k0_100 paper_h20_k0)")->delimiter(',');
   b->add_option("--threads,-j", a->threads, "Thread / process counts (default 1,2)")->delimiter(',')->check(CLI::Range(1, 1024));
-  b->add_option("--repeats", a->repeats, "Repeats of every run (default 3, 1 with --quick)")->check(CLI::Range(1, 100));
+  b->add_option("--repeats", a->repeats, "Repeats of every run (default 5, 1 with --quick)")->check(CLI::Range(1, 100));
+  b->add_option("--min-seconds", a->min_seconds, "Shortest timed run, seconds of step loop (default 10; not with --quick)")->check(CLI::Range(0.0, 1e4));
   b->add_option("--steps-scale", a->steps_scale, "Multiply the timed steps of every run")->check(CLI::Range(0.01, 100.0));
   b->add_option("--peer-skin", a->peer_skin, "Neighbour skin of LAMMPS/LIGGGHTS (default: ChuteLab's)")->check(CLI::Range(0.0, 2.0));
   b->add_option("--cache-dir", a->cache_dir, "Where the workload states are cached (default ~/.cache/chutelab/bench)");
   b->add_option("--work-dir", a->work_dir, "Where run logs go (default /tmp/chutelab-bench)");
   b->add_option("--timeout", a->timeout_s, "Longest single run, seconds")->check(CLI::Range(1.0, 1e5));
-  b->add_flag("--no-install", a->no_install, "Do not apt-get install missing peers (skip them)");
+  b->add_flag("--no-install", a->no_install, "Accepted for old scripts: the bench never installs a missing peer (it is skipped)");
   b->add_option("--omp-wait-policy", a->omp_wait_policy, "OMP_WAIT_POLICY of ChuteLab's runs (passive, active, or \"\" for the default)");
   b->add_option("--mpi-args", a->mpi_args, "Extra mpirun arguments for the peers' multi-process runs");
   b->add_option("--ke-check-steps", a->ke_check_steps, "Steps over which kinetic energies are compared")->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 40));
