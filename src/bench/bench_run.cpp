@@ -153,6 +153,7 @@ struct BenchStudy {
   std::map<Key, std::int64_t> run_steps;      // calibrated: each run lasts min_seconds or more
   std::map<Key, std::vector<TimedRun>> runs;
   json pilots = json::object();
+  int short_runs = 0;  // timed runs below min_seconds (each lengthens the later repeats)
   const std::string obs_code = "chutelab+observers";
   // Output cost, on top of the observers: VTU files and PNG pictures, measured separately.
   const std::string vtu_code = "chutelab+vtu", png_code = "chutelab+png";
@@ -264,6 +265,15 @@ void BenchStudy::time_runs() {
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: FAILED (%s; log %s)", rep + 1, repeats,
                           w.name.c_str(), c.c_str(), t, r.error.c_str(), r.log_file.c_str());
           log(line);
+          // A pilot slowed by something else leaves runs short: the later repeats get the steps
+          // that take min_seconds at this run's speed (the figures are rates, so repeats of
+          // different lengths compare).
+          std::int64_t& n = run_steps[{w.name, base, t}];
+          if (r.ok && !a.quick && a.min_seconds > 0 && r.wall_s < a.min_seconds && c == base) {
+            n = std::max(n, static_cast<std::int64_t>(std::ceil(1.05 * a.min_seconds / r.wall_s * double(r.steps) /
+                                                                double(w.ke_every))) * w.ke_every);
+            ++short_runs;
+          }
           runs[{w.name, c, t}].push_back(r);
         }
       }
@@ -466,6 +476,7 @@ int BenchStudy::run() {
                     {"avx512", mach.avx512}, {"logical_cores", mach.logical}, {"physical_cores", mach.physical}};
   if (a.quick) out["quick_note"] = quick_note;
   out["pilots"] = pilots;
+  out["short_runs"] = short_runs;
   out["versions"] = {{"chutelab", CHUTELAB_VERSION}, {"compiler", __VERSION__}};
   for (auto& [c, p] : peers) out["versions"][c] = p.version;
   out["skipped"] = skipped;

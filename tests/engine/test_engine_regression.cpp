@@ -231,14 +231,10 @@ TEST(EngineRegression, StoredKineticEnergyOfAShortRun) {
 
 // With several threads the forces of a grain are summed in an order fixed by the split of the
 // grains among threads, which the engine takes from the list alone: a run gives the same bits
-// however its steps are split into calls, and again when repeated.
-TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
-  const Box box{6.0, 6.0};
-  ModelParams m = tu::model(2e4, 0.7, 0.5);
-  m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
-// (5 threads run oversubscribed on a 2-core machine.) `d` advances one step per call, so each
-// of its rebuilds runs before a call's team starts, by NeighborBuilder::build; `a` rebuilds
-// inside its team (build_in_team): the same list and split, the same bits.
+// however its steps are split into calls, and again when repeated (5 threads: oversubscribed
+// on a 2-core machine). `d` advances one step per call, so each of its rebuilds runs before a
+// call's team starts, by NeighborBuilder::build; `a` rebuilds inside its team
+// (build_in_team): the same list and split, the same bits.
 TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
   const Box box{6.0, 6.0};
   ModelParams m = tu::model(2e4, 0.7, 0.5);

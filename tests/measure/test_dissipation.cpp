@@ -85,9 +85,7 @@ TEST(Dissipation, SpinningGrainDissipatesTheAnalyticFrictionWork) {
   o.est.area = s.box.lx * s.box.ly;
   o.est.bins = o.sampler.bins;
   ProfileObserver obs(o, nullptr);
-  Snapshot m = snap;
-  m.measuring = true;
-  obs.observe(m);
+  obs.observe(Snapshot{snap, 0.0, 0.0, "spin", true});  // a level chute, measuring
   const ProfileReport rep = obs.report();
   EXPECT_NEAR(rep.value.der.diss_sliding * o.est.area, recorded, 1e-12 * recorded);
   EXPECT_NEAR(rep.value.der.diss_normal, 0.0, 1e-15);
