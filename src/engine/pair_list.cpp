@@ -43,6 +43,10 @@ bool NeighborBuilder::moved_past_half_skin(const Grains& g, std::size_t b, std::
 // the new one has taken over its history.
 void NeighborBuilder::make_grid(Grains& g, const Box& box, PairList& list) {
   const std::size_t n = g.size();
+  // (Tested apart: min and max pass a NaN by, and a NaN cell index writes out of bounds.)
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i) finite &= std::isfinite(g.x[i].x()) & std::isfinite(g.x[i].y()) & std::isfinite(g.x[i].z());
+  if (!finite) throw std::runtime_error("non-finite grain position while building the neighbour list");
   double rmax = 0.0, zmin = 1e300, zmax = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
     g.image_x[i] += Box::wrap(g.x[i].x(), box.lx);
