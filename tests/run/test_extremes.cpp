@@ -53,8 +53,8 @@ int run_small(const std::string& name, const std::vector<std::string>& sets, nlo
   return rc;
 }
 
-// A settled small pile, as an engine ready to be tilted.
-std::unique_ptr<Engine> small_engine(const std::vector<std::string>& sets) {
+// A settled small pile, as an engine ready to be tilted (and its base height).
+std::unique_ptr<Engine> small_engine(const std::vector<std::string>& sets, double* z_base = nullptr) {
   Scene s = Scene::from_string(kSmall, [&] {
     auto v = sets;
     v.push_back("base.cache_dir=" + (fs::temp_directory_path() / ("chutelab-extremes-" + std::to_string(::getpid())) / "cache").string());
@@ -62,6 +62,7 @@ std::unique_ptr<Engine> small_engine(const std::vector<std::string>& sets) {
   }());
   const ChuteConfig c = chute_config(s);
   InitialState init = prepare_initial_state(s, c, 1, [](const std::string&) {});
+  if (z_base) *z_base = init.z_base;
   return std::make_unique<Engine>(std::move(init.grains), c.box, c.model, tu::options(1));
 }
 }  // namespace
@@ -233,7 +234,8 @@ TEST(Extremes, FarAboveThresholdAcceleratesWithoutCrashing) {
 }
 
 TEST(Extremes, GrainFiredIntoThePileDoesNotTunnel) {
-  auto e = small_engine({"contact.k_n=5.6e5", "time.n_c=50"});
+  double z_base = 0.0;
+  auto e = small_engine({"contact.k_n=5.6e5", "time.n_c=50"}, &z_base);
   // Let the pile settle, then fire the highest grain straight down at 100 sqrt(gd): the
   // collisions last t_c whatever the speed; the overlap reaches about 100 sqrt(m/k_n) = 0.13 d.
   e->advance(static_cast<std::int64_t>(1.0 / e->model().dt));
@@ -250,7 +252,7 @@ TEST(Extremes, GrainFiredIntoThePileDoesNotTunnel) {
   for (int k = 0; k < 300; ++k) {
     f.advance(19);
     f.advance_recording();
-    ASSERT_NO_THROW(health.observe(Snapshot{f.view(), 0.0, 0.0, "fire", false}));
+    ASSERT_NO_THROW(health.observe(Snapshot{f.view(), 0.0, z_base, "fire", false}));
   }
   for (std::size_t i = 0; i < f.grains().size(); ++i)
     if (!f.grains().fixed[i]) {
