@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(CHUTELAB_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
+option(CHUTELAB_NATIVE "Tune for the build machine's CPU (-march=native); OFF: a portable build (x86-64 \
+baseline; the AVX/AVX-512 kernels give way to their portable fallbacks at compile time) as the .deb contains" ON)
 option(CHUTELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CHUTELAB_TESTS "Build the GoogleTest suite" ON)
 option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
@@ -139,6 +140,34 @@ target_link_libraries(chutelab PRIVATE chutelab_cli)
 # The off-screen GL shim resolves GLX entry points from the executable itself.
 set_target_properties(chutelab PROPERTIES ENABLE_EXPORTS ON)
 
+# ---- installing: cmake --install BUILD [--prefix P]; a .deb: cpack -G DEB (scripts/package.sh) ----
+include(GNUInstallDirs)
+install(TARGETS chutelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scenes)
+install(DIRECTORY bench/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/bench)
+install(FILES scripts/reproduction_check.py DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scripts)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The man page, from the command line's own help (chutelab man): it never disagrees with --help.
+set(MAN_PAGE ${CMAKE_BINARY_DIR}/chutelab.1.gz)
+add_custom_command(OUTPUT ${MAN_PAGE}
+  COMMAND $<TARGET_FILE:chutelab> man > ${CMAKE_BINARY_DIR}/chutelab.1
+  COMMAND gzip -9nf ${CMAKE_BINARY_DIR}/chutelab.1
+  DEPENDS chutelab COMMENT "Writing the man page" VERBATIM)
+add_custom_target(man_page ALL DEPENDS ${MAN_PAGE})
+install(FILES ${MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+if(CHUTELAB_NATIVE)
+  message(STATUS "CHUTELAB_NATIVE=ON: tuned for this CPU; a package for other machines needs -DCHUTELAB_NATIVE=OFF")
+endif()
+set(CPACK_PACKAGE_NAME chutelab)
+set(CPACK_PACKAGE_CONTACT "ChuteLab developers <chutelab@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "DEM simulations of dense granular flows down a bumpy incline")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)   # the library packages the binary links, by dpkg-shlibdeps
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg, fonts-dejavu-core, libgl1-mesa-dri")  # movies, text, pictures
+include(CPack)
+
 if(CHUTELAB_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -153,4 +182,8 @@ if(CHUTELAB_TESTS)
     "CHUTELAB_BINARY=\"$<TARGET_FILE:chutelab>\";CHUTELAB_SCENES=\"${CMAKE_SOURCE_DIR}/scenes\";CHUTELAB_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
   add_dependencies(chutelab_tests chutelab)
   gtest_discover_tests(chutelab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # cmake --install into a temporary prefix, then the installed binary checks a shipped scene.
+  add_test(NAME Install.IntoATemporaryPrefixAndCheckAShippedScene
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/test_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
+  set_tests_properties(Install.IntoATemporaryPrefixAndCheckAShippedScene PROPERTIES TIMEOUT 300)
 endif()

@@ -44,9 +44,15 @@ struct Figure {
   std::vector<Panel> panels;
   int width = 1600, height = 1000;
   int font_px = 0;          // axis labels (titles a few pixels larger); 0 = height / 60
+  bool place_legends = true;  // legends go to a corner free of data (false: top right, as VTK puts them)
 };
 
-RgbImage render_figure(const Figure& f);
+// Long title lines are wrapped to the width. Legends are placed where they cover no data
+// point; legend_covers (optional) receives, per panel, the points its legend still covers
+// (0 wherever the placement succeeded).
+RgbImage render_figure(const Figure& f, std::vector<int>* legend_covers = nullptr);
+// Title lines longer than the width allows, broken at spaces (about 0.55 em per letter).
+std::string wrap_title(const std::string& title, int width_px, int font_px);
 void write_figure(const Figure& f, const std::string& png_path);
 
 }  // namespace chute

@@ -3,8 +3,10 @@
 #include <cstring>
 #include <filesystem>
 
+#include <vtkErrorCode.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkJPEGWriter.h>
 #include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
@@ -12,6 +14,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "io/output_file.hpp"
 #include "render_error.hpp"
 
 namespace chute {
@@ -58,19 +61,40 @@ std::string encode_png(const RgbImage& img) {
 
 void write_png(const RgbImage& img, const std::string& path) {
   const auto data = to_vtk(img);
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp.png";
-  vtkNew<vtkPNGWriter> w;
-  w->SetFileName(tmp.c_str());
-  w->SetInputData(data);
-  w->Write();
-  if (w->GetErrorCode() != 0) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw RenderError("cannot write '" + path + "'");
-  }
-  std::filesystem::rename(tmp, path);
+  write_atomic(path, [&](const std::string& tmp) {
+    vtkNew<vtkPNGWriter> w;
+    w->SetFileName(tmp.c_str());
+    w->SetInputData(data);
+    w->Write();
+    if (w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError)
+      throw DiskFullError("the disk is full: cannot write '" + path + "'");
+    if (w->GetErrorCode() != 0) throw RenderError("cannot write '" + path + "'");
+  });
+}
+
+void write_jpeg(const RgbImage& img, const std::string& path) {
+  const auto data = to_vtk(img);
+  write_atomic(path, [&](const std::string& tmp) {
+    vtkNew<vtkJPEGWriter> w;
+    w->SetFileName(tmp.c_str());
+    w->SetInputData(data);
+    w->SetQuality(92);
+    w->ProgressiveOff();
+    w->Write();
+    if (w->GetErrorCode() != 0) throw RenderError("cannot write '" + path + "'");
+  });
+}
+
+const std::vector<std::string>& picture_extensions() {
+  static const std::vector<std::string> e = {".png", ".jpg", ".jpeg"};
+  return e;
+}
+
+void write_picture(const RgbImage& img, const std::string& path) {
+  const std::string ext = extension_of(path);
+  if (ext == ".png") return write_png(img, path);
+  if (ext == ".jpg" || ext == ".jpeg") return write_jpeg(img, path);
+  throw OutputError("picture '" + path + "' has the extension '" + ext + "'; allowed: .png, .jpg, .jpeg");
 }
 
 RgbImage read_png(const std::string& path) {

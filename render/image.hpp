@@ -18,8 +18,12 @@ struct RgbImage {
 
 // The window's last rendered frame.
 RgbImage read_window(vtkRenderWindow* win);
-// Through VTK's PNG writer; written to a temporary name, then renamed (no half files).
+// Through VTK's PNG / JPEG writer, atomically (io/output_file.hpp: no half files).
 void write_png(const RgbImage& img, const std::string& path);
+void write_jpeg(const RgbImage& img, const std::string& path);
+// The format the extension names (.png, .jpg, .jpeg); any other is an OutputError.
+void write_picture(const RgbImage& img, const std::string& path);
+const std::vector<std::string>& picture_extensions();
 // The PNG file's bytes, in memory (what a web page is sent).
 std::string encode_png(const RgbImage& img);
 RgbImage read_png(const std::string& path);

@@ -293,17 +293,17 @@ Figure parameter_figure(const std::vector<RunData>& runs, const std::string& par
   return f;
 }
 
-std::vector<std::string> plot_run(const std::string& dir, std::vector<std::string>* notes) {
+std::vector<std::string> plot_run(const std::string& dir, const std::string& out_dir, std::vector<std::string>* notes) {
   std::vector<std::string> written;
   const RunData run = load_run(dir);
   if (notes) notes->insert(notes->end(), run.notes.begin(), run.notes.end());
   if (run.profiles) {
-    const std::string p = dir + "/plots/profiles.png";
+    const std::string p = out_dir + "/profiles.png";
     write_figure(profiles_figure(run), p);
     written.push_back(p);
   }
   if (run.timeseries) {
-    const std::string p = dir + "/plots/timeseries.png";
+    const std::string p = out_dir + "/timeseries.png";
     write_figure(timeseries_figure(run), p);
     written.push_back(p);
   }

@@ -39,8 +39,10 @@ double run_quantity(const RunData& run, const std::string& quantity, const Depth
 Figure parameter_figure(const std::vector<RunData>& runs, const std::string& parameter,
                         const std::vector<std::string>& quantities, const DepthRange& r = {});
 
-// plots/profiles.png and plots/timeseries.png of one run folder, as far as its files allow.
-// Returns the files written; what could not be drawn is appended to notes.
-std::vector<std::string> plot_run(const std::string& dir, std::vector<std::string>* notes = nullptr);
+// OUT_DIR/profiles.png and OUT_DIR/timeseries.png of the run folder dir, as far as its files
+// allow (a run writes its own into dir/plots). Returns the files written; what could not be
+// drawn is appended to notes.
+std::vector<std::string> plot_run(const std::string& dir, const std::string& out_dir,
+                                  std::vector<std::string>* notes = nullptr);
 
 }  // namespace chute

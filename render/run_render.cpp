@@ -43,27 +43,39 @@ double largest_speed(vtkUnstructuredGrid* g) {
 
 }  // namespace
 
+std::string default_frame_picture(const std::string& run_dir, ColorBy color, int index) {
+  // In the current folder, not the run's: an input folder is never written unless asked.
+  std::string run = std::filesystem::path(run_dir).lexically_normal().filename().string();
+  if (run.empty() || run == "." || run == "..")
+    run = std::filesystem::absolute(run_dir).lexically_normal().parent_path().filename().string();
+  char name[160];
+  std::snprintf(name, sizeof name, "%s_%s_frame_%06d.png", run.c_str(), to_string(color), index);
+  return name;
+}
+
+namespace {
+const SeriesFrame& find_frame(const std::vector<SeriesFrame>& frames, const std::string& run_dir, int index) {
+  if (index < 0) return frames.back();
+  for (const auto& c : frames)
+    if (c.index == index) return c;
+  throw RenderRequestError("run folder '" + run_dir + "' has no frame " + std::to_string(index) + " (frames " +
+                           std::to_string(frames.front().index) + " to " + std::to_string(frames.back().index) + ")");
+}
+}  // namespace
+
+std::string frame_picture(const std::string& run_dir, int index, const RenderOptions& opt, const std::string& out) {
+  if (!out.empty()) return out;
+  return default_frame_picture(run_dir, opt.color, find_frame(grain_frames(run_dir), run_dir, index).index);
+}
+
 std::string render_run_frame(const std::string& run_dir, int index, const RenderOptions& opt,
                              const std::string& out) {
   const auto frames = grain_frames(run_dir);
-  const SeriesFrame* f = &frames.back();
-  if (index >= 0) {
-    f = nullptr;
-    for (const auto& c : frames)
-      if (c.index == index) f = &c;
-    if (!f)
-      throw RenderRequestError("run folder '" + run_dir + "' has no frame " + std::to_string(index) + " (frames " +
-                               std::to_string(frames.front().index) + " to " + std::to_string(frames.back().index) + ")");
-  }
-  auto grid = read_vtu(run_dir + "/" + f->grains);
+  const SeriesFrame& f = find_frame(frames, run_dir, index);
+  auto grid = read_vtu(run_dir + "/" + f.grains);
   GrainRenderer r(opt);
-  std::string path = out;
-  if (path.empty()) {
-    char name[128];
-    std::snprintf(name, sizeof name, "/images/%s_frame_%06d.png", to_string(opt.color), f->index);
-    path = run_dir + name;
-  }
-  write_png(r.render(grid), path);
+  const std::string path = out.empty() ? default_frame_picture(run_dir, opt.color, f.index) : out;
+  write_picture(r.render(grid), path);
   return path;
 }
 

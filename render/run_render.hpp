@@ -14,9 +14,13 @@ struct RenderRequestError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Frame index (NNNNNN of vtk/grains_NNNNNN.vtu); -1 = the last frame.
-// out "" = RUN/images/<color>_frame_NNNNNN.png (N: the frame; run snapshots are
-// images/<color>_NNNNNN.png, N counting pictures). Returns the file written.
+// The picture render writes without --out: <run folder name>_<color>_frame_NNNNNN.png in the
+// current folder (never inside the run folder, which is input here).
+std::string default_frame_picture(const std::string& run_dir, ColorBy color, int index);
+// The file render_run_frame writes for these arguments (RenderRequestError: no such frame).
+std::string frame_picture(const std::string& run_dir, int index, const RenderOptions& opt, const std::string& out);
+// Frame index (NNNNNN of vtk/grains_NNNNNN.vtu); -1 = the last frame. out "" =
+// default_frame_picture; its extension chooses PNG or JPEG. Returns the file written.
 std::string render_run_frame(const std::string& run_dir, int index, const RenderOptions& opt,
                              const std::string& out);
 

@@ -8,8 +8,12 @@
 #include <regex>
 #include <sstream>
 
+#include <vtkErrorCode.h>
 #include <vtkIndent.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -17,6 +21,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 #include <vtkXMLUtilities.h>
 
+#include "io/output_file.hpp"
 #include "render_error.hpp"
 
 namespace chute {
@@ -34,27 +39,25 @@ namespace {
 
 template <class W>
 void configure_and_write(W* w, const std::string& path, Compressor c) {
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  w->SetFileName(tmp.c_str());
-  w->SetDataModeToAppended();
-  w->EncodeAppendedDataOff();  // raw binary after the XML header
-  w->SetHeaderTypeToUInt64();
-  switch (c) {
-    case Compressor::ZLib:
-      w->SetCompressorTypeToZLib();
-      w->SetCompressionLevel(1);  // measured: 1.5x faster than the default 5, files 1% larger
-      break;
-    case Compressor::LZ4: w->SetCompressorTypeToLZ4(); break;
-    case Compressor::None: w->SetCompressorTypeToNone(); break;
-  }
-  if (!w->Write()) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw RenderError("cannot write '" + path + "'");
-  }
-  fs::rename(tmp, path);
+  write_atomic(path, [&](const std::string& tmp) {
+    w->SetFileName(tmp.c_str());
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();  // raw binary after the XML header
+    w->SetHeaderTypeToUInt64();
+    switch (c) {
+      case Compressor::ZLib:
+        w->SetCompressorTypeToZLib();
+        w->SetCompressionLevel(1);  // measured: 1.5x faster than the default 5, files 1% larger
+        break;
+      case Compressor::LZ4: w->SetCompressorTypeToLZ4(); break;
+      case Compressor::None: w->SetCompressorTypeToNone(); break;
+    }
+    if (!w->Write()) {
+      if (w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError)
+        throw DiskFullError("the disk is full: cannot write '" + path + "'");
+      throw RenderError("cannot write '" + path + "'");
+    }
+  });
 }
 
 std::string index_name(const char* stem, int index, const char* ext) {
@@ -91,13 +94,7 @@ void write_pvd(const std::string& path, const std::vector<SeriesFrame>& frames, 
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n";
   root->PrintXML(out, vtkIndent());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << out.str();
-    if (!f) throw RenderError("cannot write '" + path + "'");
-  }
-  fs::rename(tmp, path);
+  write_text_atomic(path, out.str());
 }
 
 }  // namespace
@@ -155,20 +152,74 @@ std::vector<SeriesFrame> read_series(const std::string& run_dir) {
   return out;
 }
 
+namespace {
+// VTK's readers report a bad file through the output window, in several coloured lines from
+// several objects. While a file is read this window takes them instead, and the reader's caller
+// turns the first into one plain sentence naming the file.
+class CapturingOutputWindow : public vtkOutputWindow {
+ public:
+  static CapturingOutputWindow* New();
+  vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow);
+  void DisplayText(const char* text) override {
+    if (first.empty() && text) first = text;
+  }
+  std::string first;
+};
+vtkStandardNewMacro(CapturingOutputWindow);
+
+// The first line's message without VTK's "ERROR: In file, line N / vtkClass (0x...): " prefix.
+std::string plain_reason(const std::string& text) {
+  std::string t = text;
+  const std::size_t colon = t.rfind("): ");
+  if (colon != std::string::npos) t = t.substr(colon + 3);
+  std::string out;
+  for (char ch : t) {
+    if (ch == '\n' || ch == '\r') {
+      if (!out.empty()) break;
+      continue;
+    }
+    if (ch == '\x1b' || static_cast<unsigned char>(ch) < 0x20) continue;
+    out += ch;
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == '.')) out.pop_back();
+  return out;
+}
+
+template <class Reader>
+void read_or_explain(Reader* r, const std::string& path, const char* what) {
+  if (!fs::is_regular_file(path)) throw RenderInputError("cannot read '" + path + "': no such file");
+  vtkNew<CapturingOutputWindow> capture;
+  vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+  vtkOutputWindow::SetInstance(capture);
+  // VTK 9 also logs each error to stderr (loguru, in colour): silent while the file is read.
+  const vtkLogger::Verbosity logged = vtkLogger::GetCurrentVerbosityCutoff();
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  bool ok = r->CanReadFile(path.c_str()) != 0;
+  if (ok) {
+    r->SetFileName(path.c_str());
+    r->Update();
+    ok = capture->first.empty() && r->GetErrorCode() == 0;
+  }
+  vtkOutputWindow::SetInstance(previous);
+  vtkLogger::SetStderrVerbosity(logged);
+  if (!ok) {
+    const std::string why = plain_reason(capture->first);
+    throw RenderInputError("cannot read '" + path + "': it is not a complete VTK XML " + what + " file" +
+                      (why.empty() ? std::string() : " (VTK: " + why + ")"));
+  }
+}
+}  // namespace
+
 vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const std::string& path) {
   vtkNew<vtkXMLUnstructuredGridReader> r;
-  if (!fs::exists(path) || !r->CanReadFile(path.c_str())) throw RenderError("cannot read '" + path + "'");
-  r->SetFileName(path.c_str());
-  r->Update();
+  read_or_explain(r.Get(), path, "unstructured grid (.vtu)");
   vtkSmartPointer<vtkUnstructuredGrid> g = r->GetOutput();
   return g;
 }
 
 vtkSmartPointer<vtkPolyData> read_vtp(const std::string& path) {
   vtkNew<vtkXMLPolyDataReader> r;
-  if (!fs::exists(path) || !r->CanReadFile(path.c_str())) throw RenderError("cannot read '" + path + "'");
-  r->SetFileName(path.c_str());
-  r->Update();
+  read_or_explain(r.Get(), path, "poly data (.vtp)");
   vtkSmartPointer<vtkPolyData> p = r->GetOutput();
   return p;
 }

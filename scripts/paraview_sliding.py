@@ -33,6 +33,30 @@ def categorical(lut, entries):
     lut.IndexedColors = [c / 255.0 for _, _, rgb in entries for c in rgb]
 
 
+def legend(bar, title, position):
+    """A legend a reader can use on the white background: black text, titled, at a fixed place
+    beside the grains (normalised view coordinates of its lower left corner)."""
+    bar.Title = title
+    bar.ComponentTitle = ""
+    bar.TitleColor = [0.0, 0.0, 0.0]
+    bar.LabelColor = [0.0, 0.0, 0.0]
+    bar.TitleFontSize = 20
+    bar.LabelFontSize = 18
+    bar.TitleBold = 1
+    bar.HorizontalTitle = 1
+    bar.TextPosition = "Ticks left/bottom, annotations right/top"  # the names right of the colours
+    bar.WindowLocation = "Any Location"
+    bar.Orientation = "Vertical"
+    bar.Position = list(position)
+    bar.ScalarBarLength = 0.24
+    bar.ScalarBarThickness = 20
+    try:
+        bar.UseCustomLabels = 0
+        bar.DrawTickLabels = 1
+    except AttributeError:
+        pass
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run_dir", nargs="?", default=os.environ.get("CHUTELAB_RUN", "."))
@@ -51,6 +75,10 @@ def main(argv):
     except AttributeError:
         pass
     view.OrientationAxesVisibility = 1
+    try:
+        view.OrientationAxesLabelColor = [0.0, 0.0, 0.0]
+    except AttributeError:
+        pass
 
     grains = PVDReader(registrationName="grains", FileName=grains_pvd)
     g = Show(grains, view)
@@ -66,10 +94,8 @@ def main(argv):
     ColorBy(g, ("POINTS", "sliding_state"))
     lut = GetColorTransferFunction("sliding_state")
     categorical(lut, STATES)
-    bar = GetScalarBar(lut, view)
-    bar.Title = "grain state"
-    bar.ComponentTitle = ""
     g.SetScalarBarVisibility(view, True)
+    legend(GetScalarBar(lut, view), "grain state", (0.07, 0.62))
 
     if a.contacts:
         contacts = PVDReader(registrationName="contacts", FileName=os.path.join(a.run_dir, "contacts.pvd"))
@@ -77,9 +103,10 @@ def main(argv):
         c.Representation = "Surface"
         c.LineWidth = 2.0
         ColorBy(c, ("CELLS", "sliding"))
-        categorical(GetColorTransferFunction("sliding"),
-                    [(0, "sticking", (0, 114, 178)), (1, "sliding", (213, 94, 0))])
+        contact_lut = GetColorTransferFunction("sliding")
+        categorical(contact_lut, [(0, "sticking", (0, 114, 178)), (1, "sliding", (213, 94, 0))])
         c.SetScalarBarVisibility(view, True)
+        legend(GetScalarBar(contact_lut, view), "contact sliding", (0.07, 0.28))
 
     # From the front (-y), a little to the left and above, as chutelab render does.
     view.ResetCamera()
@@ -90,6 +117,18 @@ def main(argv):
     view.CameraFocalPoint = list(fp)
     view.CameraViewUp = [0, 0, 1]
     view.ResetCamera()
+    # The legends sit in the left quarter: the camera moves left (along its right vector, the
+    # view direction x up) so the grains are drawn in the right three quarters, and steps back a
+    # little to keep all of them in the picture.
+    cam = view.GetActiveCamera()
+    cam.Dolly(1.0)
+    fp, pos = list(cam.GetFocalPoint()), list(cam.GetPosition())
+    d = [f - p for f, p in zip(fp, pos)]
+    right = [d[1], -d[0], 0.0]  # d x (0, 0, 1)
+    norm = (right[0] ** 2 + right[1] ** 2) ** 0.5 or 1.0
+    shift = -0.1 * cam.GetDistance() / norm
+    view.CameraFocalPoint = [fp[0] + shift * right[0], fp[1] + shift * right[1], fp[2]]
+    view.CameraPosition = [pos[0] + shift * right[0], pos[1] + shift * right[1], pos[2]]
 
     scene = GetAnimationScene()
     scene.UpdateAnimationUsingDataTimeSteps()
@@ -97,6 +136,7 @@ def main(argv):
 
     if a.screenshot:
         w, h = (int(x) for x in a.size.lower().split("x"))
+        view.ViewSize = [w, h]  # fonts at the sizes set above, not scaled from a smaller view
         SaveScreenshot(a.screenshot, view, ImageResolution=[w, h])
     else:
         Render(view)

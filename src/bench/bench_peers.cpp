@@ -161,8 +161,10 @@ Peer find_peer(const std::string& code) {
   const std::string bin = code == "lammps" ? "lmp" : "liggghts";
   p.binary = which(bin);
   if (!p.available()) {
-    p.note = bin + " not on PATH (the bench never installs it: apt-get install --no-install-recommends " +
-             p.package + ")";
+    // Never installed from here: a benchmark changing the machine it measures is not wanted,
+    // and needs rights it should not have. The user is told what to run.
+    p.note = bin + " is not on PATH; install the Debian package " + p.package +
+             " (sudo apt-get install --no-install-recommends " + p.package + ")";
     return p;
   }
   p.version = command_output("dpkg-query -W -f='${Version}' " + p.package);

@@ -1,6 +1,6 @@
 #pragma once
 // Running the benchmark's codes as child processes: LAMMPS and LIGGGHTS from the input templates
-// in bench/, and ChuteLab's own timed worker. Finds the peers on PATH (never installs them).
+// in bench/, and ChuteLab's own timed worker. Finds the peers (never installs them).
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -34,8 +34,8 @@ struct Peer {
   bool available() const { return !binary.empty(); }
 };
 
-// Looks the peer up on PATH (lmp: Debian package lammps; liggghts: liggghts); a missing one is
-// unavailable, with a note saying which package provides it.
+// Looks the peer up on PATH. A missing one is never installed: its note names the Debian
+// package and the apt-get command.
 Peer find_peer(const std::string& code);
 
 struct TimedRun {

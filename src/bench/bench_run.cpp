@@ -20,6 +20,7 @@
 #include "bench/bench_peers.hpp"
 #include "bench/bench_worker.hpp"
 #include "bench/bench_workloads.hpp"
+#include "io/output_file.hpp"
 #include "run/install_paths.hpp"
 
 namespace chute {
@@ -173,6 +174,10 @@ bool BenchStudy::select_codes() {
     }
     Peer p = find_peer(c);
     if (!p.available()) {
+      if (a.codes_given) {  // asked for by name: nothing is timed without it (exit 2)
+        std::fprintf(stderr, "error: --codes %s: %s\n", c.c_str(), p.note.c_str());
+        return false;
+      }
       log("skipping " + c + ": " + p.note);
       skipped[c] = p.note;
       continue;
@@ -201,7 +206,7 @@ bool BenchStudy::prepare_workloads() {
         w.ke_every, std::llround(double(a.quick ? w.quick_steps : w.steps) * a.steps_scale / w.ke_every) * w.ke_every);
     scene_file[w.name] = (fs::path(work) / (w.name + ".toml")).string();
     // The workload's own TOML with initial_state in front (a top-level key precedes the tables).
-    std::ofstream(scene_file[w.name]) << "initial_state = \"" << data[w.name] << "\"\n" << w.scene;
+    write_text_atomic(scene_file[w.name], "initial_state = \"" + data[w.name] + "\"\n" + w.scene);
   }
 
   return true;
@@ -451,7 +456,6 @@ int BenchStudy::run() {
   repeats = a.repeats > 0 ? a.repeats : (a.quick ? 1 : 5);
   cache = a.cache_dir.empty() ? default_cache_dir() + "/bench" : a.cache_dir;
   work = a.work_dir.empty() ? (fs::temp_directory_path() / "chutelab-bench").string() : a.work_dir;
-  fs::create_directories(work);
   bdir = bench_dir();
   const Machine mach = machine();
   max_threads = *std::max_element(a.threads.begin(), a.threads.end());
@@ -464,7 +468,9 @@ int BenchStudy::run() {
   const double load_start = load_average();
 
   cost_threads = a.threads.front();
-  if (!select_codes() || !prepare_workloads()) return 2;
+  if (!select_codes()) return 2;  // before anything is made: a refused bench leaves no trace
+  fs::create_directories(work);
+  if (!prepare_workloads()) return 2;
   calibrate();
   time_runs();
 
@@ -497,15 +503,11 @@ int BenchStudy::run() {
   for (const auto& w : ws) out["workloads"][w.name]["summary"] = workload_summary(w);
   if (a.quick) std::printf("%s\n", quick_note);
   out["total_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  {
-    const std::string tmp = a.out + ".tmp";
-    std::ofstream f(tmp);
-    f << out.dump(2) << "\n";
-    f.close();
-    if (!f || std::rename(tmp.c_str(), a.out.c_str()) != 0) {
-      std::fprintf(stderr, "error: cannot write %s\n", a.out.c_str());
-      return 1;
-    }
+  try {
+    write_text_atomic(a.out, out.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
   }
   std::printf("\nload average %.2f at the start, %.2f at the end\n", load_start, out["load_average"]["end"].get<double>());
   std::printf("wrote %s (%.0f s in all; logs in %s)\n", a.out.c_str(), out["total_wall_s"].get<double>(), work.c_str());

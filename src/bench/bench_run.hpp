@@ -20,7 +20,7 @@ struct BenchArgs {
   double min_seconds = 10.0;
   double steps_scale = 1.0;
   double peer_skin = 0.0;  // 0: the same skin as ChuteLab's scene
-  bool no_install = false;  // accepted for old scripts: the bench never installs a peer
+  bool codes_given = false;  // --codes named: a missing peer is an error (exit 2), not skipped
   bool observers = true;
   int output_frames = 10;  // VTU / PNG frames over an output-cost run
   double timeout_s = 600;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench_worker.hpp"
+#include "io/output_file.hpp"
 #include "run/configure.hpp"
 #include "run/exit_codes.hpp"
 #include "run/run.hpp"
@@ -134,12 +135,7 @@ int bench_worker(const WorkerArgs& a) {
     auto trace = nlohmann::json::array();
     for (auto& [s, k] : ke.trace) trace.push_back({s, k});
     j["ke"] = trace;
-    std::ofstream f(a.json);
-    f << j.dump() << "\n";
-    if (!f) {
-      std::fprintf(stderr, "error: cannot write %s\n", a.json.c_str());
-      return 1;
-    }
+    write_text_atomic(a.json, j.dump() + "\n");  // the parent never reads half a result
     return 0;
   } catch (...) {
     return report_failure(std::current_exception());

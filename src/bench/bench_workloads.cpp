@@ -12,7 +12,9 @@
 #include "chute/base_builder.hpp"
 #include "chute/incline.hpp"
 #include "io/lammps_data.hpp"
+#include "io/output_file.hpp"
 #include "io/scene.hpp"
+#include "model/stable_hash.hpp"
 
 namespace chute {
 
@@ -120,11 +122,6 @@ std::string state_key(const BenchWorkload& w, const std::vector<BenchWorkload>& 
   return o.str();
 }
 
-std::string hex_hash(const std::string& s) {
-  std::ostringstream h;
-  h << std::hex << std::hash<std::string>{}(s);
-  return h.str();
-}
 
 }  // namespace
 
@@ -156,8 +153,9 @@ BenchPhysics bench_physics(const BenchWorkload& w, const std::string& data_file)
 
 std::string prepare_workload_state(const BenchWorkload& w, const std::vector<BenchWorkload>& all,
                                    const std::string& cache_dir, int threads, const LogFn& log) {
-  const fs::path file = fs::path(cache_dir) / (w.name + "-" + hex_hash(state_key(w, all)) + ".data");
-  if (fs::exists(file)) return file.string();
+  const std::string key = state_key(w, all);
+  const fs::path file = fs::path(cache_dir) / (w.name + "-" + fnv1a64_hex(key) + ".data");
+  if (fs::exists(file) && cache_key_matches(file.string(), key)) return file.string();
   fs::create_directories(cache_dir);
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -212,10 +210,9 @@ std::string prepare_workload_state(const BenchWorkload& w, const std::vector<Ben
       log(buf);
     }
   }
-  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
-  write_lammps_data(tmp.string(), e->grains(), cfg.box,
+  write_lammps_data(file.string(), e->grains(), cfg.box,  // atomically
                     "ChuteLab benchmark state " + w.name + " (type 1 flowing, type 2 frozen base)");
-  fs::rename(tmp, file);
+  write_cache_key(file.string(), key);
   log("  prepared in " +
       std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s -> " +
       file.string());

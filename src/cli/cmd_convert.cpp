@@ -7,6 +7,7 @@
 #include "chute/base_builder.hpp"
 #include "chute/incline.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "io/h5file.hpp"
 #include "io/lammps_data.hpp"
 #include "io/run_folder.hpp"
@@ -125,7 +126,7 @@ void add_convert_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--set,-s", a->sets, "Data -> .h5: override a scene key (key=value)");
   c->add_option("--frozen-type", a->frozen, "Data -> .h5: atom types that are frozen base grains (default 2)");
-  c->add_option("--threads,-j", a->threads, "Threads for the force evaluation")->check(CLI::Range(1, 1024));
+  add_threads(c, a->threads, "Threads for the force evaluation");
   c->add_flag("--force", a->force, "Overwrite OUT if it exists");
   c->callback([a] { std::exit(convert(*a)); });
 }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "classroom/demo_driver.hpp"
 #include "classroom/demo_probe.hpp"
 
@@ -45,11 +46,12 @@ void add_demo_commands(CLI::App& app) {
   demo->add_option("file", d->file, "Demo file (default: scenes/demo/mu_paradox.toml)")->check(CLI::ExistingFile);
   demo->add_option("--out,-o", d->out, "Demo folder (default: runs/demo)");
   demo->add_option("--set,-s", d->sets, "Override a scene key for every run: key=value (repeatable)");
-  demo->add_option("--parallel,-p", d->parallel, "Runs at a time (default: demo.parallel)")->check(CLI::Range(1, 64));
+  add_jobs(demo, d->parallel, "Runs at once (default: demo.parallel)");
+  add_deprecated_int(demo, "--parallel,-p", d->parallel, "-J/--jobs", int_range(1, 1024));
   demo->add_option("--progress-interval", d->progress_interval, "Wall seconds between progress lines")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   demo->add_flag("--no-render", [d](std::int64_t) { d->render = false; }, "Numbers, table and summary only");
-  demo->add_flag("--force", d->force, "Reuse an existing demo folder");
+  demo->add_flag("--force", d->force, "Overwrite an existing demo folder");
   demo->add_flag("--quiet,-q", d->quiet, "Print nothing (the summary is in DIR/summary.txt)");
   demo->callback([d] { std::exit(run_demo(*d)); });
 
@@ -64,10 +66,10 @@ void add_demo_commands(CLI::App& app) {
   probe->add_option("scene", p->run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
   probe->add_option("--out,-o", p->run.out, "Run folder (default: runs/probe-<scene name>)");
   probe->add_option("--set,-s", p->run.sets, "Override a scene key: key=value (repeatable)");
-  probe->add_option("--threads,-j", p->run.threads, "OpenMP threads (default 1)")->check(CLI::Range(1, 1024));
+  add_threads(probe, p->run.threads, "OpenMP threads (default 1)");
   probe->add_option("--sample-interval", p->opt.sample_interval, "Time between samples, sqrt(d/g)")
-      ->check(CLI::PositiveNumber);
-  probe->add_option("--blocks", p->opt.blocks, "Blocks of the standard errors")->check(CLI::Range(2, 1000));
+      ->check(positive());
+  probe->add_option("--blocks", p->opt.blocks, "Blocks of the standard errors")->check(int_range(2, 1000));
   probe->add_flag("--live-series", p->opt.live_series, "Append each sample to DIR/series.live.csv as it is taken");
   probe->add_flag("--force", p->run.force, "Overwrite an existing run folder");
   probe->add_flag("--quiet,-q", p->run.quiet, "No progress output");

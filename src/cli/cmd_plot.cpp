@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
+#include "model/number_text.hpp"
 #include "run/exit_codes.hpp"
 #include "run_plots.hpp"
 
@@ -17,7 +19,7 @@ namespace {
 
 struct PlotArgs {
   std::vector<std::string> runs;
-  std::string out = "plots", param, label, quantities = "phi,vx,T,Zc,chi";
+  std::string out = "plots", param, label, quantities;  // quantities "": phi,vx,T,Zc,chi
   bool z_over_h = false;
   double depth_lo = 0.0, depth_hi = 1.0;
 };
@@ -30,34 +32,86 @@ std::vector<std::string> split(const std::string& s) {
   return v;
 }
 
+// A quantity every run can give: a profile column of each run's profiles.csv, zeta (for
+// --param), or summary.<key> present in each summary.json. Anything else is refused (exit 2)
+// rather than left out of the figure.
+void check_quantities(const std::vector<RunData>& runs, const std::vector<std::string>& qs, bool param) {
+  if (qs.empty()) throw InputError("--quantities is empty; allowed: profile columns such as phi,vx,T,Zc,chi");
+  for (const auto& q : qs)
+    for (const auto& r : runs) {
+      const bool summary_key = q.rfind("summary.", 0) == 0;
+      if (summary_key && !param) throw InputError("--quantities " + q + ": summary keys are drawn only with --param");
+      if (summary_key) {
+        if (!std::isfinite(summary_number(r.summary, q.substr(8))))
+          throw InputError("--quantities " + q + ": run '" + r.dir + "' has no number " + q.substr(8) +
+                           " in its summary.json");
+        continue;
+      }
+      if (q == "zeta" && param) continue;
+      if (!r.profiles || !r.profiles->get(q) || q == "z") {
+        std::string cols;
+        if (r.profiles)
+          for (const auto& n : r.profiles->names) cols += (cols.empty() ? "" : ", ") + n;
+        throw InputError("--quantities: unknown quantity '" + q + "' (run '" + r.dir + "'" +
+                         (r.profiles ? " has profile columns " + cols : " has no profiles.csv") + ")" +
+                         (param ? "; also allowed with --param: zeta, summary.<key>" : ""));
+      }
+    }
+}
+
+void check_parameter(const std::vector<RunData>& runs, const std::string& key, const char* option) {
+  for (const auto& r : runs)
+    if (!std::isfinite(summary_number(r.summary, key)))
+      throw InputError(std::string(option) + " " + key + ": run '" + r.dir + "' has no number '" + key +
+                       "' in its summary.json; allowed: a summary.json key such as mu, theta_deg, H_nominal");
+}
+
+// Where a run's own figures go: OUT itself for one run, OUT/<folder name> for several.
+std::string run_figures_folder(const PlotArgs& a, std::size_t k, const std::vector<RunData>& runs) {
+  if (runs.size() == 1) return a.out;
+  std::string name = runs[k].name;
+  for (std::size_t j = 0; j < k; ++j)
+    if (runs[j].name == runs[k].name) name = runs[k].name + "-" + std::to_string(k + 1);
+  return a.out + "/" + name;
+}
+
 int do_plot(const PlotArgs& a) {
   namespace fs = std::filesystem;
   int written = 0;
   try {
     for (const auto& r : a.runs)
       if (!fs::is_directory(r)) throw InputError("no run folder '" + r + "'");
-    if (!(a.depth_lo < a.depth_hi)) {
-      char b[160];
-      std::snprintf(b, sizeof b, "--depth-lo %g must be below --depth-hi %g", a.depth_lo, a.depth_hi);
-      throw InputError(b);
-    }
+    if (!(a.depth_lo < a.depth_hi))
+      throw InputError("--depth-lo " + number_text(a.depth_lo) + " must be below --depth-hi " + number_text(a.depth_hi));
+    std::error_code ec;
+    if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec))
+      throw InputError("--out '" + a.out + "' is a file; allowed: a folder for the figures");
     std::vector<RunData> runs;
-    std::vector<std::string> labels;
     for (const auto& r : a.runs) {
-      std::vector<std::string> notes;
-      for (const auto& f : plot_run(r, &notes)) std::printf("%s\n", f.c_str()), ++written;
-      for (const auto& n : notes) std::fprintf(stderr, "%s: %s\n", r.c_str(), n.c_str());
       runs.push_back(load_run(r));
-      const std::string key = a.label.empty() ? a.param : a.label;
-      const double v = key.empty() ? NAN : summary_number(runs.back().summary, key);
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "%s = %.4g", quantity_title(key).c_str(), v);
-      labels.push_back(std::isfinite(v) ? buf : runs.back().name);
+      for (const auto& in : a.runs)
+        if (fs::equivalent(in, a.out, ec))
+          throw InputError("--out '" + a.out + "' is the run folder '" + in +
+                           "'; plot writes its figures elsewhere (name another folder)");
+    }
+    const std::vector<std::string> qs = split(a.quantities.empty() ? "phi,vx,T,Zc,chi" : a.quantities);
+    const std::string label_key = a.label.empty() ? a.param : a.label;
+    if (!a.param.empty()) check_parameter(runs, a.param, "--param");
+    if (!a.label.empty()) check_parameter(runs, a.label, "--label");
+    if (runs.size() > 1 || !a.quantities.empty()) check_quantities(runs, qs, !a.param.empty());
+    std::vector<std::string> labels;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      std::vector<std::string> notes;
+      for (const auto& f : plot_run(runs[k].dir, run_figures_folder(a, k, runs), &notes))
+        std::printf("%s\n", f.c_str()), ++written;
+      for (const auto& n : notes) std::fprintf(stderr, "%s: %s\n", runs[k].dir.c_str(), n.c_str());
+      const double v = label_key.empty() ? NAN : summary_number(runs[k].summary, label_key);
+      labels.push_back(std::isfinite(v) ? quantity_title(label_key) + " = " + number_text(v) : runs[k].name);
     }
     if (runs.size() > 1) {
       OverlayOptions o;
       o.columns.clear();
-      for (const auto& q : split(a.quantities))  // overlays: profile columns only
+      for (const auto& q : qs)  // overlays: profile columns only
         if (q != "zeta" && q.rfind("summary.", 0) != 0) o.columns.push_back(q);
       o.z_over_h = a.z_over_h;
       const std::string p = a.out + "/profiles_overlay.png";
@@ -65,12 +119,13 @@ int do_plot(const PlotArgs& a) {
       std::printf("%s\n", p.c_str());
       ++written;
       if (!a.param.empty()) {
-        auto q = split(a.quantities);
         const std::string pp = a.out + "/depth_averages.png";
-        write_figure(parameter_figure(runs, a.param, q, DepthRange{a.depth_lo, a.depth_hi}), pp);
+        write_figure(parameter_figure(runs, a.param, qs, DepthRange{a.depth_lo, a.depth_hi}), pp);
         std::printf("%s\n", pp.c_str());
         ++written;
       }
+    } else if (!a.param.empty()) {
+      throw InputError("--param needs two or more run folders (one point is not a curve)");
     }
   } catch (...) {
     return report_failure(std::current_exception());
@@ -88,14 +143,17 @@ void add_plot_command(CLI::App& app) {
   auto a = std::make_shared<PlotArgs>();
   auto* p = app.add_subcommand("plot", "Profile and time-series plots of run folders; overlays and parameter panels for several");
   p->add_option("run_dirs", a->runs, "Run folders")->required();
-  p->add_option("--out,-o", a->out, "Folder for the figures of several runs (default: plots)");
+  p->add_option("--out,-o", a->out,
+                "Folder for every figure (default: plots; one run: OUT/profiles.png, OUT/timeseries.png; several: "
+                "OUT/<run>/..., the overlays in OUT); run folders are never written");
   p->add_option("--param", a->param, "summary.json key to plot depth averages against (e.g. mu, theta_deg)");
   p->add_option("--label", a->label, "summary.json key naming the curves (default: --param, else folder names)");
   p->add_option("--quantities", a->quantities,
-                "Comma-separated profile columns (and, for --param, zeta or summary.<key>)");
+                "Comma-separated profile columns (default phi,vx,T,Zc,chi; with --param also zeta, summary.<key>); "
+                "an unknown one is an error");
   p->add_flag("--z-over-h", a->z_over_h, "Overlays against z/H instead of z/d");
-  p->add_option("--depth-lo", a->depth_lo, "Depth averages from this fraction of H")->check(CLI::Range(0.0, 2.0));
-  p->add_option("--depth-hi", a->depth_hi, "Depth averages up to this fraction of H")->check(CLI::Range(0.0, 2.0));
+  p->add_option("--depth-lo", a->depth_lo, "Depth averages from this fraction of H")->check(num_range(0.0, 2.0));
+  p->add_option("--depth-hi", a->depth_hi, "Depth averages up to this fraction of H")->check(num_range(0.0, 2.0));
   p->callback([a] { std::exit(do_plot(*a)); });
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "io/scene_error.hpp"
 #include "run/install_paths.hpp"
 #include "studies/reproduce/reproduce.hpp"
@@ -23,7 +24,7 @@ void add_reproduce_command(CLI::App& app) {
   c->add_option("--fidelity", o->fidelity, "fast (the sweep files' own: k0/100, quarter base) or paper");
   c->add_option("--figures", *figures, "Comma-separated: 2, 3-7a, 3-7b, 3-7c, 8-9, 10, 8-10k10, validation (default: all but validation)");
   c->add_option("--out,-o", o->out, "Folder of the sweeps and reproduction.md (default: reproduction-<fidelity>)");
-  c->add_option("--jobs,-J", o->jobs, "Chains (runs) at once")->check(CLI::Range(1, 1024));
+  add_jobs(c, o->jobs, "Chains (runs) at once");
   c->add_option("--sweeps", o->sweeps_dir, "Folder of the sweep files (default: scenes/converged)");
   c->add_flag("--dry-run", o->dry_run, "Print each figure's estimated cost with the adaptive protocol; run nothing");
   c->add_flag("--quiet,-q", o->quiet, "Only failures and the final line");

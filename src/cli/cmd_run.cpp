@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
+#include "run/preflight.hpp"
 #include "run/run.hpp"
 
 namespace chute {
@@ -20,7 +22,7 @@ void add_run_commands(CLI::App& app) {
                   "Continue the run in RUN_DIR from its newest checkpoint (bit for bit with the same threads)")
       ->excludes(out);
   run->add_option("--set,-s", args->sets, "Override a scene key: key=value (repeatable)");
-  run->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
+  add_threads(run, args->threads, "OpenMP threads (default: all cores)");
   run->add_flag("--force", args->force, "Overwrite an existing run folder");
   run->add_flag("--quiet,-q", args->quiet, "No progress output");
   run->callback([args, resume_dir] {
@@ -33,10 +35,14 @@ void add_run_commands(CLI::App& app) {
   });
 
   auto check_args = std::make_shared<RunArgs>();
-  auto* check = app.add_subcommand("check", "Validate a scene without running it");
+  auto* check = app.add_subcommand(
+      "check", "Every check `run` makes, without running: scene, initial_state, run folder; prints the grain counts");
   check->add_option("scene", check_args->scene, "Scene file (TOML)")->required();
-  check->add_option("--set,-s", check_args->sets, "Override a scene key: key=value");
-  check->callback([check_args] { std::exit(check_scene(check_args->scene, check_args->sets)); });
+  check->add_option("--out,-o", check_args->out, "Run folder the run would write (default: runs/<scene name>)");
+  check->add_option("--set,-s", check_args->sets, "Override a scene key: key=value (repeatable)");
+  add_threads(check, check_args->threads, "OpenMP threads the run would use (default: all cores)");
+  check->add_flag("--force", check_args->force, "The run would overwrite an existing run folder");
+  check->callback([check_args] { std::exit(check_run(*check_args)); });
 }
 
 }  // namespace chute

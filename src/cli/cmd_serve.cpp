@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "classroom/demo_driver.hpp"
+#include "cli/options.hpp"
 #include "classroom/lesson_server.hpp"
 #include "classroom/live_setup.hpp"
 #include "run/exit_codes.hpp"
@@ -65,18 +66,18 @@ void add_serve_command(CLI::App& app) {
   a->live.default_prefix = "runs/serve-";
   auto* c = app.add_subcommand("serve", "The live flow on a web page: sliders, charts, the paradox panel (docs/demo.md)");
   c->add_option("scene", a->live.scene, "Scene file (default: scenes/demo/live.toml)")->check(CLI::ExistingFile);
-  c->add_option("--port", a->http.port, "TCP port (default 8080; 0 = any free port, printed)")->check(CLI::Range(0, 65535));
+  c->add_option("--port", a->http.port, "TCP port (default 8080; 0 = any free port, printed)")->check(int_range(0, 65535));
   c->add_option("--bind", a->http.bind, "Address to listen on (default 127.0.0.1; any other prints a token URL)");
   c->add_option("--out,-o", a->live.out, "Folder for live.png, live.json, commands.log (default runs/serve-<scene>, with --panels runs/serve-<scene>-panels)");
   c->add_option("--set,-s", a->live.sets, "Override a scene key: key=value");
-  c->add_option("--frame-interval", a->live.frame_interval, "Simulated time between frames")->check(CLI::PositiveNumber);
-  c->add_option("--duration", a->live.duration, "Stop after this simulated time (default: until quit)")->check(CLI::NonNegativeNumber);
-  c->add_option("--settle", a->live.settle, "Simulated time at the erase angle before going live")->check(CLI::NonNegativeNumber);
+  c->add_option("--frame-interval", a->live.frame_interval, "Simulated time between frames")->check(positive());
+  c->add_option("--duration", a->live.duration, "Stop after this simulated time (default: until quit)")->check(non_negative());
+  c->add_option("--settle", a->live.settle, "Simulated time at the erase angle before going live")->check(non_negative());
   c->add_option("--replay", a->live.replay, "Replay a commands.log of an earlier lesson")->check(CLI::ExistingFile);
-  c->add_option("--threads,-j", a->live.threads, "OpenMP threads (default: all cores)");
-  c->add_flag("--force", a->live.force, "Reuse an existing folder");
+  add_threads(c, a->live.threads, "OpenMP threads (default: all cores)");
+  c->add_flag("--force", a->live.force, "Overwrite an existing folder");
   c->add_flag("--panels", a->panels, "Several flows side by side, one per μ, stepped together (default: the demo's μ)");
-  c->add_option("--panel-mu", a->panel_mu, "The panels' μ, e.g. 0.3,0.5,1 (with --panels)")->delimiter(',')->check(CLI::NonNegativeNumber);
+  c->add_option("--panel-mu", a->panel_mu, "The panels' μ, e.g. 0.3,0.5,1 (with --panels)")->delimiter(',')->check(non_negative());
   c->callback([a] {
     std::signal(SIGPIPE, SIG_IGN);  // a browser closing its connection must not end the lesson
     std::exit(serve(*a));

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "run/exit_codes.hpp"
 #include "studies/sweep/sweep_exec.hpp"
 #include "studies/sweep/sweep_plan.hpp"
@@ -173,8 +174,9 @@ void add_tradeoff_command(CLI::App& app) {
   c->add_option("scene", a->scene, "Scene file (TOML)")->required();
   c->add_option("--axes", a->axes, "Axes varied one at a time: any of k_n,n_c,box,t_avg");
   c->add_option("--out,-o", a->out, "Study folder (default: tradeoffs/<scene name>)");
-  c->add_option("--jobs,-J", a->jobs, "Runs at once")->check(CLI::Range(1, 1024));
-  c->add_option("--threads-per-run,-t", a->threads, "OpenMP threads of each run")->check(CLI::Range(1, 1024));
+  add_jobs(c, a->jobs, "Runs at once");
+  add_threads(c, a->threads, "OpenMP threads of each run (default 1)");
+  add_deprecated_int(c, "--threads-per-run,-t", a->threads, "-j/--threads", int_range(1, 1024));
   c->add_option("--k-n", a->o.k_n, "Stiffness ladder, mg/d; the first is the reference's")->delimiter(',');
   c->add_option("--n-c", a->o.n_c, "Steps-per-contact ladder (dt = t_c/n_c); the first is the reference's")->delimiter(',');
   c->add_option("--box", a->o.box, "Box ladder: fractions of the scene's base area; the first is the reference's")->delimiter(',');
@@ -184,7 +186,8 @@ void add_tradeoff_command(CLI::App& app) {
   c->add_option("--prepare-n-c", a->o.prepare_n_c, "Steps per contact of the preparation runs");
   c->add_option("--relax", a->o.relax, "Relaxation time of every fidelity's run (default: the scene's)");
   c->add_flag("--dry-run,-n", a->dry_run, "Validate every run and print what would run and its cost");
-  c->add_flag("--force", a->force, "Rerun every run from scratch, finished ones too");
+  c->add_flag("--rerun", a->force, "Rerun every run from scratch, finished ones too (their folders are overwritten)");
+  add_deprecated_flag(c, "--force", a->force, "--rerun");
   c->add_flag("--quiet,-q", a->quiet, "Only failures and the table");
   c->callback([a] {
     try {

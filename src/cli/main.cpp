@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 
 namespace {
 // The classroom commands run on shared or busy machines, where OpenMP threads that spin while
@@ -44,11 +45,8 @@ int main(int argc, char** argv) {
   chute::add_sweep_command(app);
   chute::add_tradeoff_command(app);
   chute::add_reproduce_command(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  return 0;
+  chute::add_help_command(app);
+  chute::add_man_command(app);
+  const int rc = chute::parse_command_line(app, argc, argv);
+  return rc < 0 ? 0 : rc;
 }

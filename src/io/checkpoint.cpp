@@ -1,4 +1,5 @@
 #include "io/checkpoint.hpp"
+#include "io/output_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -66,8 +67,7 @@ std::string checkpoint_file_name(std::int64_t step) {
 
 void write_checkpoint(const std::string& path, const EngineState& s, const RunRecord& run,
                       const std::vector<const Checkpointable*>& observers) {
-  const std::string tmp = path + ".tmp";
-  try {
+  auto write = [&](const std::string& tmp) {
     {
       H5File f = H5File::create(tmp);
       write_state(f, s, StateMeta{run.box, run.theta_deg, run.z_base, run.scene_toml});
@@ -99,11 +99,13 @@ void write_checkpoint(const std::string& path, const EngineState& s, const RunRe
       f.flush();
     }  // closed: every byte is in the file before it is sealed
     seal_file(tmp);
-    fs::rename(tmp, path);
+  };
+  try {
+    write_atomic(path, write);
     fsync_dir(fs::path(path).parent_path());
+  } catch (const DiskFullError&) {
+    throw;  // the older checkpoints are intact: the run stops, --resume continues it
   } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
     throw std::runtime_error("cannot write checkpoint '" + path + "': " + e.what());
   }
 }
@@ -187,7 +189,7 @@ std::vector<std::string> list_checkpoints(const std::string& dir) {
 }
 
 void prune_checkpoints(const std::string& dir, std::size_t keep) {
-  static const std::regex tmp(R"(ckpt-[0-9]{12}\.h5\.tmp)");
+  static const std::regex tmp(R"(ckpt-[0-9]{12}\.h5\.tmp[0-9]*)");
   const auto all = list_checkpoints(dir);
   std::vector<fs::path> doomed(all.begin() + std::min(keep, all.size()), all.end());
   std::error_code ec;

@@ -39,7 +39,8 @@ struct RunRecord {
   std::int64_t resumes = 0;    // how often the run was continued before this checkpoint
 };
 
-// Writes the checkpoint at path atomically (path + ".tmp" first; removed on failure).
+// Writes the checkpoint at path atomically (io/output_file: a temporary first, removed on
+// failure; DiskFullError when the disk is full, the older checkpoints untouched).
 // What accumulates (the observers) is saved under /observers/<name>/; two may not share a name.
 void write_checkpoint(const std::string& path, const EngineState& s, const RunRecord& run,
                       const std::vector<const Checkpointable*>& observers);

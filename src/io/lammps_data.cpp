@@ -12,6 +12,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "io/output_file.hpp"
+#include "model/number_text.hpp"
+
 namespace chute {
 
 namespace {
@@ -311,14 +314,13 @@ void write_lammps_data(const std::string& path, const Grains& g, const Box& box,
     zlo -= margin;
     zhi += margin;
   }
-  const std::string tmp = path + ".tmp";
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
-  if (!f) throw LammpsDataError("cannot write '" + tmp + "'");
-  FILE* o = f.get();
-  std::fprintf(o, "%s\n\n%zu atoms\n2 atom types\n\n", title.c_str(), n);
-  std::fprintf(o, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", 0.0, box.lx, 0.0,
-               box.ly, zlo, zhi);
-  std::fprintf(o, "Atoms # sphere\n\n");
+  // Shortest round-trip numbers: exact, and as short as the values allow.
+  auto num = [](double v) { return number_text(v); };
+  std::string t;
+  t.reserve(n * 160 + 256);
+  t += title + "\n\n" + std::to_string(n) + " atoms\n2 atom types\n\n";
+  t += "0 " + num(box.lx) + " xlo xhi\n0 " + num(box.ly) + " ylo yhi\n" + num(zlo) + " " + num(zhi) + " zlo zhi\n\n";
+  t += "Atoms # sphere\n\n";
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
     Vec3 x = g.x[i];
@@ -326,18 +328,17 @@ void write_lammps_data(const std::string& path, const Grains& g, const Box& box,
     const int iy = g.image_y[i] + Box::wrap(x.y(), box.ly);
     const double r = g.r[i];
     const double density = g.m[i] / (4.0 * M_PI / 3.0 * r * r * r);
-    std::fprintf(o, "%zu %d %.17g %.17g %.17g %.17g %.17g %d %d 0\n", k + 1, g.fixed[i] ? 2 : 1, 2.0 * r,
-                 density, x.x(), x.y(), x.z(), ix, iy);
+    t += std::to_string(k + 1) + (g.fixed[i] ? " 2 " : " 1 ") + num(2.0 * r) + " " + num(density) + " " +
+         num(x.x()) + " " + num(x.y()) + " " + num(x.z()) + " " + std::to_string(ix) + " " + std::to_string(iy) +
+         " 0\n";
   }
-  std::fprintf(o, "\nVelocities\n\n");
+  t += "\nVelocities\n\n";
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
-    std::fprintf(o, "%zu %.17g %.17g %.17g %.17g %.17g %.17g\n", k + 1, g.v[i].x(), g.v[i].y(), g.v[i].z(),
-                 g.w[i].x(), g.w[i].y(), g.w[i].z());
+    t += std::to_string(k + 1) + " " + num(g.v[i].x()) + " " + num(g.v[i].y()) + " " + num(g.v[i].z()) + " " +
+         num(g.w[i].x()) + " " + num(g.w[i].y()) + " " + num(g.w[i].z()) + "\n";
   }
-  if (std::fflush(o) != 0 || std::ferror(o)) throw LammpsDataError("error writing '" + tmp + "'");
-  f.reset();
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw LammpsDataError("cannot rename '" + tmp + "' to '" + path + "'");
+  write_text_atomic(path, t);
 }
 
 }  // namespace chute

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/h5file.hpp"
+#include "model/number_text.hpp"
 #include "measure/run_table.hpp"
 
 namespace chute {
@@ -55,11 +56,7 @@ std::string profiles_csv(const ProfileReport& r, const DepthBins& bins) {
   int top = k0 - 1;
   for (int k = k0; k < r.value.nbins; ++k)
     if (v.phi[k] > 0) top = k;
-  char buf[40];
-  auto put = [&](double x, bool comma) {
-    std::snprintf(buf, sizeof buf, "%.9g", x);
-    o << (comma ? "," : "") << (std::isfinite(x) ? buf : "nan");
-  };
+  auto put = [&](double x, bool comma) { o << (comma ? "," : "") << number_text(x); };  // shortest round-trip
   for (int k = k0; k <= top; ++k) {
     bool c = false;
     for (auto* f : cols) { put((v.*(f->member))[k], c); c = true; }

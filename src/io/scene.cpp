@@ -1,11 +1,13 @@
 #include "io/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "io/scene_schema.hpp"
+#include "model/number_text.hpp"
 
 namespace chute {
 
@@ -25,10 +27,91 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 namespace {
 
-std::string fmt_num(double v) {
-  std::ostringstream o;
-  o << v;
+std::string fmt_num(double v) { return number_text(v); }
+
+// Integer keys' ranges print as integers (2147483647, not 2.14748e+09).
+std::string range_num(const KeySpec& k, double v) {
+  return k.type == KeyType::Integer ? integer_text(v) : number_text(v);
+}
+
+// ---- TOML text with every number in its shortest round-trip form ----
+// (toml++ prints doubles with 17 digits: 0.3 as 0.29999999999999999.)
+std::string toml_string(const std::string& v) {
+  std::string o = "\"";
+  for (unsigned char c : v) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      case '\r': o += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += char(c);
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string toml_value(const toml::node& n);
+
+std::string toml_array(const toml::array& a) {
+  std::string o = "[";
+  for (std::size_t i = 0; i < a.size(); ++i) o += (i ? ", " : "") + toml_value(*a.get(i));
+  return o + "]";
+}
+
+std::string toml_float(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::string t = number_text(v);
+  // A float must stay a float when read back: "3" would be an integer.
+  if (t.find_first_of(".en") == std::string::npos) t += ".0";
+  return t;
+}
+
+std::string toml_value(const toml::node& n) {
+  if (auto s = n.as_string()) return toml_string(s->get());
+  if (auto i = n.as_integer()) return std::to_string(i->get());
+  if (auto f = n.as_floating_point()) return toml_float(f->get());
+  if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (auto a = n.as_array()) return toml_array(*a);
+  std::ostringstream o;  // dates and times: toml++'s own form
+  n.visit([&](auto&& v) { o << v; });
   return o.str();
+}
+
+std::string toml_key(const std::string& k) {
+  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
+  return bare ? k : toml_string(k);
+}
+
+// Scalars and arrays of values first, then sub-tables, then arrays of tables.
+void toml_table(std::ostringstream& o, const toml::table& t, const std::string& prefix) {
+  for (auto&& [k, v] : t)
+    if (!v.is_table() && !(v.is_array() && v.as_array()->is_array_of_tables() && !v.as_array()->empty()))
+      o << toml_key(std::string(k.str())) << " = " << toml_value(v) << "\n";
+  for (auto&& [k, v] : t)
+    if (auto sub = v.as_table()) {
+      const std::string name = prefix + toml_key(std::string(k.str()));
+      o << "\n[" << name << "]\n";
+      toml_table(o, *sub, name + ".");
+    }
+  for (auto&& [k, v] : t)
+    if (auto arr = v.as_array(); arr && arr->is_array_of_tables() && !arr->empty()) {
+      const std::string name = prefix + toml_key(std::string(k.str()));
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        o << "\n[[" << name << "]]\n";
+        toml_table(o, *arr->get(i)->as_table(), name + ".");
+      }
+    }
 }
 
 std::string node_text(const toml::node& n) {
@@ -44,8 +127,8 @@ std::string allowed_text(const KeySpec& k) {
   switch (k.type) {
     case KeyType::Number:
     case KeyType::Integer:
-      return std::string("a ") + type_name(k.type) + " in " + (k.min_open ? "(" : "[") +
-             fmt_num(k.min) + ", " + fmt_num(k.max) + "]" + (k.unit.empty() ? "" : " " + k.unit);
+      return std::string(k.type == KeyType::Integer ? "an " : "a ") + type_name(k.type) + " in " + (k.min_open ? "(" : "[") +
+             range_num(k, k.min) + ", " + range_num(k, k.max) + "]" + (k.unit.empty() ? "" : " " + k.unit);
     case KeyType::Bool: return "true or false";
     case KeyType::String:
       if (k.choices.empty()) return "a string";
@@ -331,7 +414,8 @@ std::string Scene::stage_str(std::size_t i, const std::string& key) const {
 
 std::string Scene::resolved_toml() const {
   std::ostringstream o;
-  o << "# Resolved scene: every key with its value (defaults filled in).\n" << resolved_ << "\n";
+  o << "# Resolved scene: every key with its value (defaults filled in).\n";
+  toml_table(o, resolved_, "");
   return o.str();
 }
 

@@ -149,6 +149,8 @@ std::vector<KeySpec> make_schema() {
       {"output.progress_interval", K::Number, "5.0", 0.1, 3600.0, "s",
        "Wall seconds between progress lines when output is not a terminal"},
       {"output.final_state", K::Bool, "true", 0, 0, "", "Write final_state.h5"},
+      {"output.plots", K::Bool, "true", 0, 0, "",
+       "Draw plots/profiles.png and plots/timeseries.png when the run ends (as `chutelab plot` does)"},
       // ---- output: ParaView files and pictures (render/) ----
       {"output.vtk_interval", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
        "Simulated time between ParaView frames (vtk/grains_NNNNNN.vtu, vtk/contacts_NNNNNN.vtp, "

@@ -1,7 +1,9 @@
 #include "io/state_file.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
+#include <utility>
 
 #include "chute/incline.hpp"
 #include "io/h5file.hpp"
@@ -39,6 +41,19 @@ void write_grains_group(H5File& f, const Grains& g) {
   }
   f.write("/grains/image", img, 2);
   f.attr("/grains", "count", static_cast<std::int64_t>(g.size()));
+  // Units as profiles.h5 gives them: each dataset's own "unit" attribute, in the paper's.
+  for (const auto& [path, unit] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"/grains/id", "1"},
+           {"/grains/position", "d"},
+           {"/grains/velocity", "sqrt(g d)"},
+           {"/grains/angular_velocity", "sqrt(g/d)"},
+           {"/grains/force", "m g"},
+           {"/grains/torque", "m g d"},
+           {"/grains/radius", "d"},
+           {"/grains/mass", "m"},
+           {"/grains/fixed", "1"},
+           {"/grains/image", "box lengths"}})
+    f.attr(path, "unit", std::string(unit));
 }
 
 bool finite3(const std::vector<Vec3>& a) {
@@ -117,8 +132,11 @@ void write_state(H5File& f, const EngineState& s, const StateMeta& meta) {
   f.attr("/", "diss_tangential", s.energy.diss_tangential);
   f.attr("/", "diss_sliding", s.energy.diss_sliding);
   f.attr("/", "scene", meta.scene_toml);
+  f.attr("/", "units", std::string("lengths d, times sqrt(d/g), velocities sqrt(g d), masses m (mean grain mass), "
+                                   "forces m g, energies m g d; each dataset's unit attribute names its own"));
   write_grains_group(f, s.grains);
   f.write("/grains/position_at_build", flat(s.x_at_build), 3);
+  f.attr("/grains/position_at_build", "unit", std::string("d"));
   const auto& L = s.list;
   f.group("/pairs");
   f.attr("/pairs", "count", static_cast<std::int64_t>(L.size()));
@@ -147,6 +165,7 @@ void write_state(H5File& f, const EngineState& s, const StateMeta& meta) {
   f.write("/contacts/id_j", cj);
   f.write("/contacts/sliding", cs);
   f.write("/contacts/tangential_displacement", ch, 3);
+  f.attr("/contacts/tangential_displacement", "unit", std::string("d"));
 }
 
 EngineState read_state(const std::string& path, StateMeta* meta) {

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "model/number_text.hpp"
+
 namespace chute {
 
 namespace fs = std::filesystem;
@@ -66,7 +68,8 @@ int RunTable::column(const std::string& name) const {
 }
 
 namespace {
-std::string format(double v) {
+// On the terminal six digits are enough to read; the CSV keeps every digit.
+std::string display(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
@@ -92,7 +95,7 @@ RunTable build_run_table(const std::vector<std::pair<std::string, nlohmann::json
         vals.push_back(nan);
       } else if (js.at(p).is_number()) {
         const double v = js.at(p).get<double>();
-        cells.push_back(format(v));
+        cells.push_back(number_text(v));  // shortest round-trip: the CSV's exact value
         vals.push_back(v);
       } else if (js.at(p).is_string()) {
         cells.push_back(js.at(p).get<std::string>());
@@ -155,10 +158,14 @@ std::string run_table_text(const RunTable& t, bool all) {
   std::vector<std::size_t> shown;
   for (std::size_t c = 0; c < t.columns.size(); ++c)
     if (all || run_columns()[c].brief) shown.push_back(c);
+  std::vector<std::vector<std::string>> cells = t.cells;
+  for (std::size_t r = 0; r < cells.size(); ++r)
+    for (std::size_t c = 0; c < cells[r].size(); ++c)
+      if (std::isfinite(t.values[r][c])) cells[r][c] = display(t.values[r][c]);
   std::vector<std::size_t> width(t.columns.size(), 0);
   for (auto c : shown) {
     width[c] = t.columns[c].size();
-    for (const auto& row : t.cells) width[c] = std::max(width[c], row[c].empty() ? 1 : row[c].size());
+    for (const auto& row : cells) width[c] = std::max(width[c], row[c].empty() ? 1 : row[c].size());
   }
   std::ostringstream o;
   auto line = [&](auto get) {
@@ -171,7 +178,7 @@ std::string run_table_text(const RunTable& t, bool all) {
     o << "\n";
   };
   line([&](std::size_t c) { return t.columns[c]; });
-  for (const auto& row : t.cells) line([&](std::size_t c) { return row[c]; });
+  for (const auto& row : cells) line([&](std::size_t c) { return row[c]; });
   return o.str();
 }
 

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "model/number_text.hpp"
+
 namespace chute {
 
 const std::vector<std::string>& timeseries_columns() {
@@ -74,11 +76,7 @@ std::string TimeSeries::csv() const {
   const auto& cols = timeseries_columns();
   for (std::size_t c = 0; c < cols.size(); ++c) o << (c ? "," : "") << cols[c];
   o << "\n";
-  char buf[64];
-  auto num = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return std::string(buf);
-  };
+  auto num = [](double v) { return number_text(v); };  // shortest round-trip
   auto field = [](const std::string& x) {  // RFC 4180 quoting for odd stage names
     if (x.find_first_of(",\"\n") == std::string::npos) return x;
     std::string q = "\"";

@@ -14,17 +14,19 @@
 #include "chute/base_builder.hpp"
 #include "io/guarded_read.hpp"
 #include "io/lammps_data.hpp"
+#include "io/output_file.hpp"
 #include "io/state_file.hpp"
+#include "model/number_text.hpp"
+#include "model/stable_hash.hpp"
 
 namespace chute {
 
 namespace fs = std::filesystem;
 
 static std::string fmt(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
 }
 
 // Bytes one grain costs at run time (arrays, pair list with history, positions at the last
@@ -49,13 +51,14 @@ static void check_grains_fit(const Scene& s, const ChuteConfig& c) {
   const std::string why = total > id_limit ? "grain ids are 32-bit"
                                            : "this machine's " + fmt(mem / 1e9) + " GB of memory at about " +
                                                  fmt(kBytesPerGrain) + " bytes per grain";
-  const std::string what = "gives about " + fmt(total) + " grains in a " + fmt(c.box.lx) + " x " +
-                           fmt(c.box.ly) + " d box; at most " + fmt(limit) + " fit (" + why + ")";
+  const std::string what = "gives about " + integer_text(std::round(total)) + " grains in a " + fmt(c.box.lx) +
+                           " x " + fmt(c.box.ly) + " d box; at most " + integer_text(std::floor(limit)) + " fit (" +
+                           why + ")";
   if (flowing + base >= pour) {
     const double hmax = (limit - base) / area;
     throw SceneError("box.h", "value " + fmt(c.h_nominal) + " " + what + "; allowed: " +
                                   (hmax > 0 ? "box.h <= " + fmt(hmax) + " or a smaller box"
-                                            : "a smaller box (its base alone needs about " + fmt(base) + " grains)"));
+                                            : "a smaller box (its base alone needs about " + integer_text(std::round(base)) + " grains)"));
   }
   throw SceneError("base.pack_height", "value " + fmt(c.base.pack_height) + " " + what +
                                            " while pouring the base; allowed: a smaller box or packing");
@@ -156,71 +159,98 @@ std::string default_cache_dir() {
 }
 
 // Everything the base depends on, so a cached base is reused only for the same recipe.
-static std::string base_key(const ChuteConfig& c) {
+std::string base_recipe(const ChuteConfig& c) {
   std::ostringstream o;
   o.precision(17);
   o << "v1 " << c.box.lx << ' ' << c.box.ly << ' ' << c.d_min << ' ' << c.d_max << ' ' << c.seed
     << ' ' << c.base.depth << ' ' << c.base.pack_height << ' ' << c.base.k_n << ' ' << c.base.e_n
     << ' ' << c.base.mu << ' ' << c.base.settle_ke << ' ' << c.base.max_time << ' '
     << c.model.k_t / c.model.k_n << ' ' << c.neighbor.skin;
-  std::ostringstream h;
-  h << std::hex << std::hash<std::string>{}(o.str());
-  return h.str();
+  return o.str();
+}
+
+namespace {
+// Every grain's diameter within the scene's [d_min, d_max]: the time step is derived from d_min
+// and the neighbour cut-off from d_max, so a smaller or larger grain breaks one of them.
+void check_state_radii(const Grains& g, const ChuteConfig& cfg, const std::string& file) {
+  if (g.size() == 0) throw SceneError("initial_state", "'" + file + "' holds no grains");
+  const auto [lo, hi] = std::minmax_element(g.r.begin(), g.r.end());
+  const double tol = 1e-9 * cfg.d_max;
+  if (2 * *lo < cfg.d_min - tol || 2 * *hi > cfg.d_max + tol)
+    throw SceneError("initial_state", "the grains of '" + file + "' have diameters " + fmt(2 * *lo) + " to " +
+                                          fmt(2 * *hi) + " d, outside the scene's grains.d_min = " + fmt(cfg.d_min) +
+                                          " to grains.d_max = " + fmt(cfg.d_max) +
+                                          " (the time step and neighbour cut-off come from these); allowed: "
+                                          "grains.d_min and grains.d_max spanning the file's diameters");
+}
+
+void check_state_box(const Box& box, const ChuteConfig& cfg, const char* what) {
+  if (std::fabs(box.lx - cfg.box.lx) > 1e-9 || std::fabs(box.ly - cfg.box.ly) > 1e-9)
+    throw SceneError("initial_state", std::string(what) + " box " + fmt(box.lx) + " x " + fmt(box.ly) +
+                                          " differs from the scene's box.lx x box.ly = " + fmt(cfg.box.lx) + " x " +
+                                          fmt(cfg.box.ly) + "; allowed: box.lx = " + fmt(box.lx) +
+                                          ", box.ly = " + fmt(box.ly));
+}
+}  // namespace
+
+std::unique_ptr<InitialState> load_initial_state_file(const Scene& scene, const ChuteConfig& cfg) {
+  const std::string init = scene.resolve_path(scene.str("initial_state"));
+  if (init.empty()) return nullptr;
+  check_input_files(scene);
+  auto out = std::make_unique<InitialState>();
+  if (!is_hdf5_file(init)) {
+    // A LAMMPS data file (type 2 = frozen base): grains only, the engine evaluates forces.
+    LammpsData d;
+    try {
+      d = read_lammps_data(init);
+    } catch (const std::exception& e) {
+      throw SceneError("initial_state", std::string("cannot read '") + init + "' as a LAMMPS data file: " + e.what());
+    }
+    check_state_box(d.box, cfg, "the data file's");
+    check_state_radii(d.grains, cfg, init);
+    out->grains = std::move(d.grains);
+    out->n_base = out->grains.count_fixed();
+    out->n_flowing = out->grains.size() - out->n_base;
+    out->z_base = out->n_base ? base_surface_height(out->grains, cfg.box) : 0.0;
+    out->base_source = init;
+    return out;
+  }
+  StateMeta meta;
+  try {
+    probe_read(init, [&] { (void)read_state(init); });  // a file from elsewhere: libhdf5 may crash on it
+    out->state = std::make_unique<EngineState>(read_state(init, &meta));
+  } catch (const std::exception& e) {
+    throw SceneError("initial_state", std::string("cannot read '") + init + "' as a ChuteLab state: " + e.what());
+  }
+  check_state_box(meta.box, cfg, "the state's");
+  check_state_radii(out->state->grains, cfg, init);
+  out->z_base = meta.z_base;
+  out->theta_deg = meta.theta_deg;
+  out->n_base = out->state->grains.count_fixed();
+  out->n_flowing = out->state->grains.size() - out->n_base;
+  out->base_source = init;
+  return out;
+}
+
+std::string base_cache_file(const Scene& scene, const ChuteConfig& cfg) {
+  std::string dir = scene.str("base.cache_dir");
+  if (dir.empty()) dir = default_cache_dir();
+  // A defined hash: a rebuilt binary finds its bases again.
+  return (fs::path(dir) / ("base-" + fnv1a64_hex(base_recipe(cfg)) + ".h5")).string();
 }
 
 InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, int threads,
                                    const LogFn& log) {
   InitialState out;
-  const std::string init = scene.resolve_path(scene.str("initial_state"));
-  if (!init.empty()) {
-    if (!fs::exists(init))
-      throw SceneError("initial_state", "file '" + init + "' does not exist");
-    if (!is_hdf5_file(init)) {
-      // A LAMMPS data file (type 2 = frozen base): grains only, the engine evaluates forces.
-      LammpsData d;
-      try {
-        d = read_lammps_data(init);
-      } catch (const std::exception& e) {
-        throw SceneError("initial_state", std::string("cannot read '") + init + "': " + e.what());
-      }
-      if (std::fabs(d.box.lx - cfg.box.lx) > 1e-9 || std::fabs(d.box.ly - cfg.box.ly) > 1e-9)
-        throw SceneError("initial_state", "the data file's box " + fmt(d.box.lx) + " x " + fmt(d.box.ly) +
-                                              " differs from the scene's box.lx x box.ly = " + fmt(cfg.box.lx) +
-                                              " x " + fmt(cfg.box.ly));
-      out.grains = std::move(d.grains);
-      out.n_base = out.grains.count_fixed();
-      out.n_flowing = out.grains.size() - out.n_base;
-      out.z_base = out.n_base ? base_surface_height(out.grains, cfg.box) : 0.0;
-      out.base_source = init;
-      return out;
-    }
-    StateMeta meta;
-    try {
-      probe_read(init, [&] { (void)read_state(init); });  // a file from elsewhere: libhdf5 may crash on it
-      out.state = std::make_unique<EngineState>(read_state(init, &meta));
-    } catch (const std::exception& e) {
-      throw SceneError("initial_state", std::string("cannot read '") + init + "': " + e.what());
-    }
-    if (std::fabs(meta.box.lx - cfg.box.lx) > 1e-9 || std::fabs(meta.box.ly - cfg.box.ly) > 1e-9)
-      throw SceneError("initial_state", "the state's box " + fmt(meta.box.lx) + " x " + fmt(meta.box.ly) +
-                                            " differs from the scene's box.lx x box.ly = " + fmt(cfg.box.lx) +
-                                            " x " + fmt(cfg.box.ly));
-    out.z_base = meta.z_base;
-    out.theta_deg = meta.theta_deg;
-    out.n_base = out.state->grains.count_fixed();
-    out.n_flowing = out.state->grains.size() - out.n_base;
-    out.base_source = init;
-    return out;
-  }
+  if (auto loaded = load_initial_state_file(scene, cfg)) return std::move(*loaded);
 
   Grains base;
   double z_top = 0;
   const bool use_cache = scene.boolean("base.cache");
-  std::string dir = scene.str("base.cache_dir");
-  if (dir.empty()) dir = default_cache_dir();
-  const fs::path file = fs::path(dir) / ("base-" + base_key(cfg) + ".h5");
+  const fs::path file = base_cache_file(scene, cfg);
+  const std::string dir = file.parent_path().string();
   bool loaded = false;
-  if (use_cache && fs::exists(file)) {
+  if (use_cache && fs::exists(file) && cache_key_matches(file.string(), base_recipe(cfg))) {
     try {
       probe_read(file.string(), [&] { (void)read_grains(file.string()); });
       base = read_grains(file.string(), nullptr, &z_top);
@@ -242,15 +272,11 @@ InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, i
     z_top = br.z_top_layer;
     out.base_source = "built";
     if (use_cache) {
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
       try {
-        write_grains(tmp.string(), base, cfg.box, z_top);
-        fs::rename(tmp, file);
+        write_atomic(file.string(), [&](const std::string& tmp) { write_grains(tmp, base, cfg.box, z_top); });
+        write_cache_key(file.string(), base_recipe(cfg));
         trust_file(file.string());  // ours: later runs in this process read it without a probe
       } catch (const std::exception& e) {
-        fs::remove(tmp, ec);
         log(std::string("could not cache the base: ") + e.what());
       }
     }

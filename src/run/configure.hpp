@@ -27,6 +27,15 @@ struct InitialState {
   double base_build_s = 0.0;
 };
 
+// The initial state a scene's initial_state names, read and checked against the scene (box,
+// grain diameters): nullptr when the scene names none (the base is poured or cached).
+// SceneError naming initial_state when the file is missing, unreadable or does not fit.
+std::unique_ptr<InitialState> load_initial_state_file(const Scene& scene, const ChuteConfig& cfg);
+// Everything a poured base depends on (kept next to the cached file and compared on reuse).
+std::string base_recipe(const ChuteConfig& cfg);
+// The file the scene's base is cached in (it may not exist yet).
+std::string base_cache_file(const Scene& scene, const ChuteConfig& cfg);
+
 using LogFn = std::function<void(const std::string&)>;
 InitialState prepare_initial_state(const Scene& scene, const ChuteConfig& cfg, int threads,
                                    const LogFn& log);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/run_folder.hpp"
@@ -14,8 +15,11 @@
 #include "run/configure.hpp"
 #include "run/exit_codes.hpp"
 #include "run/observers.hpp"
+#include "run/preflight.hpp"
 #include "run/progress.hpp"
+#include "model/number_text.hpp"
 #include "run/run_checkpoints.hpp"
+#include "run_plots.hpp"
 
 namespace chute {
 
@@ -56,38 +60,10 @@ nlohmann::json stages_json(const std::vector<Stage>& st, const std::vector<std::
   return arr;
 }
 
-// Output a run writes at most: final state, keep + 1 checkpoints (one being written).
-std::uint64_t output_estimate(const Scene& s, const ChuteConfig& c) {
-  const double grains = (c.h_nominal + 0.6 * (c.base.depth + c.d_max) * c.density()) * c.box.lx * c.box.ly;
-  const double per_state = 350.0 * grains + 65536.0;  // ~ bytes per grain in a state file
-  return static_cast<std::uint64_t>(per_state * double(s.integer("checkpoint.keep") + 2));
-}
 }  // namespace
 
 int resolve_threads(int requested) {
   return requested > 0 ? requested : std::max(1, omp_get_num_procs());
-}
-
-int check_scene(const std::string& path, const std::vector<std::string>& sets) {
-  try {
-    Scene s = Scene::from_file(path, sets);
-    ChuteConfig c = chute_config(s);
-    apply_convergence_ends(s, c.stages);
-    check_input_files(s);
-    std::printf("%s: valid\n", path.c_str());
-    std::printf("  box %.4g x %.4g d, H = %.4g d -> %zu flowing grains on a %.4g d bumpy base\n",
-                c.box.lx, c.box.ly, c.h_nominal, c.flowing_count(), c.base.depth);
-    std::printf("  k_n = %.4g, k_t = %.4g, e_n = %.3g (%s damping), mu = %.3g\n", c.model.k_n,
-                c.model.k_t, c.model.e_n, to_string(c.model.damping), c.model.mu);
-    std::printf("  t_c = %.4g, dt = %.4g (t_c / %.1f)\n", c.t_contact, c.model.dt, c.t_contact / c.model.dt);
-    for (auto& st : c.stages)
-      std::printf("  stage %-10s theta = %5.2f deg  %8.2f time units%s%s\n", st.name.c_str(),
-                  st.theta_deg, st.duration, st.measure ? "  (measured)" : "",
-                  st.until != StageEnd::Duration ? (std::string("  until ") + to_string(st.until)).c_str() : "");
-    return 0;
-  } catch (...) {
-    return report_failure(std::current_exception());
-  }
 }
 
 int report_result(const RunResult& r) {
@@ -134,16 +110,26 @@ Run::Run(const RunArgs& a, RunOptions o) : opt_(std::move(o)), quiet_(a.quiet) {
     eo.neighbor = cfg_.neighbor;
     engine_ = std::make_unique<Engine>(std::move(checkpoint_->state()), cfg_.box, cfg_.model, eo);
   } else {
-    if (opt_.folder) write_text_atomic(dir_ + "/scene.toml", record_.scene_toml);
-    InitialState init = prepare_initial_state(scene_, cfg_, threads_, [this](const std::string& m) { log(m); });
+    InitialState init = planned_init_ ? std::move(*planned_init_)
+                                      : prepare_initial_state(scene_, cfg_, threads_, [this](const std::string& m) { log(m); });
+    planned_init_.reset();
     record_.z_base = init.z_base;
     record_.theta_deg = init.theta_deg;
     record_.base_source = init.base_source;
     record_.base_build_s = init.base_build_s;
     continues_state_ = init.state != nullptr;
     engine_ = make_engine(init, cfg_, threads_);
+    // The folder only now, with every check passed and the initial state in hand.
+    if (opt_.folder) make_folder();
   }
-  if (opt_.scene_observers) observers_ = make_observers(scene_, cfg_, dir_);
+  if (opt_.scene_observers) {
+    try {
+      observers_ = make_observers(scene_, cfg_, dir_);
+    } catch (...) {
+      remove_new_folder();
+      throw;
+    }
+  }
   if (checkpoint_) {
     std::vector<Checkpointable*> obs;
     for (auto& ob : observers_) obs.push_back(ob.get());
@@ -161,19 +147,29 @@ void Run::log(const std::string& m) const {
 }
 
 void Run::start_fresh(const RunArgs& a) {
-  if (a.scene.empty()) throw SceneError("", "a scene file is required (or --resume RUN_DIR)");
-  scene_ = Scene::from_file(a.scene, a.sets);
-  cfg_ = chute_config(scene_);
-  apply_convergence_ends(scene_, cfg_.stages);
-  check_input_files(scene_);
-  dir_ = a.out.empty() ? opt_.default_prefix + scene_.name() : a.out;
-  if (opt_.folder) {
-    prepare_run_folder(dir_, a.force, output_estimate(scene_, cfg_));  // refuses to overwrite
-    // A forced new run must not leave an old run's checkpoints behind (a later --resume would
-    // continue the old run).
-    if (a.force) prune_checkpoints(RunCheckpoints::folder(dir_), 0);
-  }
-  threads_ = resolve_threads(a.threads);
+  RunPlan plan = plan_run(a, opt_);  // every check, nothing made
+  scene_ = std::move(plan.scene);
+  cfg_ = std::move(plan.cfg);
+  dir_ = std::move(plan.dir);
+  threads_ = plan.threads;
+  planned_init_ = std::move(plan.init);
+  force_ = a.force;
+}
+
+void Run::make_folder() {
+  std::error_code ec;
+  made_folder_ = !std::filesystem::exists(dir_, ec);
+  prepare_run_folder(dir_, force_, output_estimate(scene_, cfg_));  // refuses to overwrite
+  // A forced new run must not leave an old run's checkpoints behind (a later --resume would
+  // continue the old run).
+  if (force_) prune_checkpoints(RunCheckpoints::folder(dir_), 0);
+  write_text_atomic(dir_ + "/scene.toml", record_.scene_toml);
+}
+
+void Run::remove_new_folder() {
+  std::error_code ec;
+  if (made_folder_) std::filesystem::remove_all(dir_, ec);
+  made_folder_ = false;
 }
 
 void Run::start_resumed(const RunArgs& a) {
@@ -302,7 +298,31 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   } catch (const HealthError& x) {
     record_.theta_deg = runner.position().theta_deg;
     return stopped_by_health(x.what());
+  } catch (const DiskFullError& x) {
+    stopped_by_full_disk(x, checkpoints.get());
   }
+  try {
+    return finish(outcome, runner, checkpoints.get());
+  } catch (const DiskFullError& x) {
+    stopped_by_full_disk(x, checkpoints.get());
+  }
+}
+
+void Run::stopped_by_full_disk(const DiskFullError& x, const RunCheckpoints* checkpoints) const {
+  // The step loop stops at the first write that does not fit; what was complete before it is
+  // on the disk (atomic writes), the newest checkpoint among it.
+  std::string how = "no checkpoint was written";
+  if (checkpoints && !checkpoints->last_file().empty())
+    how = "the newest complete checkpoint is " + checkpoints->last_file() +
+          "; free some space and continue with: chutelab run --resume " + dir_;
+  else if (opt_.folder)
+    how = "no checkpoint was written yet (checkpoint.interval); free some space and run again with --force";
+  throw DiskFullError(std::string(x.what()) + "; the run stopped at t = " + number_text(engine_->time()) + " (step " +
+                      std::to_string(engine_->step()) + "): " + how);
+}
+
+RunResult Run::finish(const RunOutcome& outcome, Runner& runner, RunCheckpoints* checkpoints) {
+  Engine& e = *engine_;
   if (steps_done_) steps_done_(outcome);
 
   RunResult r;
@@ -333,6 +353,7 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
     if (opt_.final_state && scene_.boolean("output.final_state"))
       write_state_atomic(dir_ + "/final_state.h5", e.state(), StateMeta{cfg_.box, record_.theta_deg, record_.z_base, scene_.resolved_toml()});
     write_text_atomic(dir_ + "/summary.json", r.summary.dump(2) + "\n");
+    if (opt_.plots && scene_.boolean("output.plots")) draw_plots();
   }
   if (r.summary.contains("health")) {
     const auto& h = r.summary["health"];
@@ -347,6 +368,19 @@ RunResult Run::execute(const std::atomic<bool>* stop) {
   log("done in " + std::to_string(outcome.wall_s) + " s (" + std::to_string(outcome.particle_steps_per_s / 1e6) +
       " M particle-steps/s); results in " + dir_);
   return r;
+}
+
+void Run::draw_plots() const {
+  // The run's own figures; one that cannot be drawn is a note, the run's results stand.
+  std::vector<std::string> notes;
+  try {
+    for (const auto& f : plot_run(dir_, dir_ + "/plots", &notes)) log("plot: " + f);
+  } catch (const DiskFullError&) {
+    throw;
+  } catch (const std::exception& e) {
+    notes.push_back(e.what());
+  }
+  for (const auto& n : notes) log("plots: " + n);
 }
 
 int run_scene(const RunArgs& a, nlohmann::json* summary_out) {

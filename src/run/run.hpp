@@ -14,11 +14,15 @@
 #include "chute/chute_config.hpp"
 #include "engine/engine.hpp"
 #include "io/checkpoint.hpp"
+#include "io/output_file.hpp"
 #include "io/scene.hpp"
+#include "run/configure.hpp"
 #include "measure/observer.hpp"
 #include "run/runner.hpp"
 
 namespace chute {
+
+class RunCheckpoints;
 
 struct RunArgs {
   std::string scene;                 // path to the scene file
@@ -38,6 +42,7 @@ struct RunOptions {
   bool stage_judge = true;      // stages end early by their `until` conditions
   bool checkpoints = true;      // checkpoint.interval, and one when a stop is requested
   bool final_state = true;      // final_state.h5 when output.final_state says so
+  bool plots = true;            // plots/profiles.png, plots/timeseries.png when output.plots says so
   bool progress = true;         // the progress bar or lines (never with RunArgs::quiet)
   bool stop_on_signal = false;  // SIGINT / SIGTERM: finish the step, checkpoint, stop
 };
@@ -96,8 +101,13 @@ class Run {
  private:
   void start_fresh(const RunArgs& a);
   void start_resumed(const RunArgs& a);
+  void make_folder();        // the run folder and its scene.toml, after every check passed
+  void remove_new_folder();  // a setup that failed after make_folder leaves nothing behind
   nlohmann::json summary(const RunOutcome& outcome) const;  // the one summary.json writer
   RunResult stopped_by_health(const std::string& why);
+  void draw_plots() const;
+  RunResult finish(const RunOutcome& outcome, Runner& runner, RunCheckpoints* checkpoints);
+  [[noreturn]] void stopped_by_full_disk(const struct DiskFullError& x, const RunCheckpoints* checkpoints) const;
 
   RunOptions opt_;
   bool quiet_ = false;
@@ -108,6 +118,8 @@ class Run {
   bool continues_state_ = false;
   RunRecord record_;  // the run's facts for checkpoints and summary.json
   std::unique_ptr<CheckpointReader> checkpoint_;  // while resuming, until execute()
+  std::unique_ptr<InitialState> planned_init_;    // read by the plan (initial_state), until the engine
+  bool force_ = false, made_folder_ = false;
   std::unique_ptr<Engine> engine_;
   std::vector<std::unique_ptr<Observer>> observers_;  // the scene's
   std::vector<Observer*> extra_;
@@ -118,8 +130,6 @@ class Run {
 // `chutelab run` and the demo's panels: a Run with its failures and result mapped to the exit
 // code (report_failure, report_result); the summary is returned through summary_out.
 int run_scene(const RunArgs& a, nlohmann::json* summary_out = nullptr);
-// Validates a scene without running it; prints what would run. Returns the exit code.
-int check_scene(const std::string& path, const std::vector<std::string>& sets);
 
 int resolve_threads(int requested);
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/guarded_read.hpp"
+#include "io/output_file.hpp"
 
 namespace chute {
 
@@ -31,6 +32,8 @@ void RunCheckpoints::write(const RunnerPosition& p) {
     last_ = file;
     last_step_ = e_.step();
     prune_checkpoints(dir_, keep_);
+  } catch (const DiskFullError&) {
+    throw;  // stops the run (exit 5); the newest complete checkpoint is still there
   } catch (const std::exception& e) {
     std::fprintf(stderr, "warning: %s; the run goes on\n", e.what());
   }

@@ -58,9 +58,14 @@ TEST_F(RenderCommand, PictureOfTheLastFrame) {
   std::size_t ink = 0;
   for (std::size_t k = 0; k < img.rgb.size(); k += 3) ink += img.rgb[k] < 200 || img.rgb[k + 2] < 200;
   EXPECT_GT(ink, 2000u);
-  // Default name: images/<color>_frame_NNNNNN.png of the frame asked for.
-  ASSERT_EQ(run("render " + (dir / "run").string() + " --step 1 --color velocity --width 64 --height 48"), 0);
-  EXPECT_TRUE(fs::exists(dir / "run/images/velocity_frame_000001.png"));
+  // Default name: <run folder>_<color>_frame_NNNNNN.png of the frame asked for, in the current
+  // folder (the run folder is input: never written unless named).
+  const std::string in_dir = "cd " + dir.string() + " && ";
+  ASSERT_EQ(std::system((in_dir + "env -u DISPLAY " + test_paths::binary + " render run --frame 1 --color velocity "
+                         "--width 64 --height 48 > /dev/null 2>&1").c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "run_velocity_frame_000001.png"));
+  EXPECT_FALSE(fs::exists(dir / "run/images/velocity_frame_000001.png"));
 }
 
 TEST_F(RenderCommand, MovieHasOneFramePerOutput) {
@@ -87,7 +92,7 @@ TEST_F(RenderCommand, SnapshotsDuringTheRun) {
 }
 
 TEST_F(RenderCommand, RefusesWhatIsNotThere) {
-  EXPECT_EQ(run("render " + (dir / "run").string() + " --step 999"), 2);
+  EXPECT_EQ(run("render " + (dir / "run").string() + " --frame 999"), 2);
   fs::create_directories(dir / "empty");
   EXPECT_EQ(run("render " + (dir / "empty").string()), 2);
   EXPECT_EQ(run("render " + (dir / "nowhere").string()), 2);

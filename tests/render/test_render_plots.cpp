@@ -97,7 +97,7 @@ TEST(RenderPlots, ProfilePlotOfARunFolderShowsTheBagnoldFit) {
   f.timeseries();
   f.summary(20, 0.08, 0.5);
   std::vector<std::string> notes;
-  const auto files = plot_run(f.dir.string(), &notes);
+  const auto files = plot_run(f.dir.string(), (f.dir / "plots").string(), &notes);
   ASSERT_EQ(files.size(), 2u);
   EXPECT_TRUE(notes.empty());
   const RgbImage p = read_png((f.dir / "plots/profiles.png").string());
@@ -115,7 +115,7 @@ TEST(RenderPlots, ProfilePlotOfARunFolderShowsTheBagnoldFit) {
 
   // Without a fit and window in the summary: no fit line, no shading.
   f.summary(20, 0.08, 0.5, false);
-  ASSERT_EQ(plot_run(f.dir.string()).size(), 2u);
+  ASSERT_EQ(plot_run(f.dir.string(), (f.dir / "plots").string()).size(), 2u);
   EXPECT_LT(pixels_near(read_png((f.dir / "plots/profiles.png").string()), curve_colour(1), 10), fit_px / 20);
   EXPECT_LT(pixels_near(read_png((f.dir / "plots/timeseries.png").string()),
                         Rgb{std::uint8_t(shade), std::uint8_t(shade), std::uint8_t(shade)}, 3),
@@ -126,7 +126,7 @@ TEST(RenderPlots, MissingFilesAndColumnsAreNotFatal) {
   RunFolder f("missing");
   f.profiles(10, 0.1, false);  // no Zc, chi; no timeseries.csv, no summary.json
   std::vector<std::string> notes;
-  const auto files = plot_run(f.dir.string(), &notes);
+  const auto files = plot_run(f.dir.string(), (f.dir / "plots").string(), &notes);
   ASSERT_EQ(files.size(), 1u);
   EXPECT_TRUE(fs::exists(f.dir / "plots/profiles.png"));
   EXPECT_FALSE(fs::exists(f.dir / "plots/timeseries.png"));

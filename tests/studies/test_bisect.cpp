@@ -181,7 +181,7 @@ from = 34.0
 to = 10.0
 width = 6.0
 )");
-  const std::string cmd = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --threads-per-run 1 --out " +
+  const std::string cmd = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -j 1 --out " +
                           (t.dir / "out").string();
   std::string log;
   ASSERT_EQ(sh(cmd, &log), 0) << log;

@@ -59,7 +59,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   EXPECT_NE(log.find("4 point(s)"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(t.dir / "local"));  // a dry run writes nothing
 
-  ASSERT_EQ(sh(sweep + " --jobs 2 --threads-per-run 1 --out " + (t.dir / "local").string(), &log), 0) << log;
+  ASSERT_EQ(sh(sweep + " -J 2 -j 1 --out " + (t.dir / "local").string(), &log), 0) << log;
   const auto local = read_csv_rows(t.dir / "local" / "table.csv");
   ASSERT_EQ(local.size(), 4u) << read(t.dir / "local" / "table.csv");
   const char* names[] = {"theta20_mu0.3", "theta20_mu0.5", "theta28_mu0.3", "theta28_mu0.5"};
@@ -88,11 +88,11 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
 
   // Rerun: everything finished is skipped; a run whose summary is gone runs again.
   const auto stamp = fs::last_write_time(t.dir / "local" / names[0] / "summary.json");
-  ASSERT_EQ(sh(sweep + " --jobs 2 --threads-per-run 1 --out " + (t.dir / "local").string(), &log), 0) << log;
+  ASSERT_EQ(sh(sweep + " -J 2 -j 1 --out " + (t.dir / "local").string(), &log), 0) << log;
   EXPECT_NE(log.find("0 to run, 4 finished before"), std::string::npos) << log;
   EXPECT_EQ(fs::last_write_time(t.dir / "local" / names[0] / "summary.json"), stamp);
   fs::remove(t.dir / "local" / names[2] / "summary.json");
-  ASSERT_EQ(sh(sweep + " --jobs 2 --threads-per-run 1 --out " + (t.dir / "local").string(), &log), 0) << log;
+  ASSERT_EQ(sh(sweep + " -J 2 -j 1 --out " + (t.dir / "local").string(), &log), 0) << log;
   EXPECT_NE(log.find("1 to run, 3 finished before"), std::string::npos) << log;
   EXPECT_NE(log.find("theta28_mu0.3: ok"), std::string::npos) << log;
   EXPECT_TRUE(same_results(read_csv_rows(t.dir / "local" / "table.csv"), local));  // the same run again
@@ -100,7 +100,7 @@ TEST(SweepRun, LocalAndMpiGiveTheSameTableResumeSkipsFinishedRuns) {
   // The same sweep over two MPI ranks: the same rows (runs are deterministic at one thread).
   if (!mpi_built() || sh("command -v mpirun") != 0)
     GTEST_SKIP() << "built without MPI or no mpirun: the MPI half is not tested";
-  ASSERT_EQ(sh("mpirun -n 2 --oversubscribe --allow-run-as-root " + sweep + " --threads-per-run 1 --out " +
+  ASSERT_EQ(sh("mpirun -n 2 --oversubscribe --allow-run-as-root " + sweep + " -j 1 --out " +
                    (t.dir / "mpi").string(), &log), 0) << log;
   EXPECT_NE(log.find("2 MPI ranks"), std::string::npos) << log;
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;  // the second rank took runs
@@ -136,7 +136,7 @@ labels = ["new", "missing"]
 name = "init"
 )"));
   std::string log;
-  const std::string sweep = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --threads-per-run 1 --out " +
+  const std::string sweep = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -j 1 --out " +
                             (t.dir / "out").string();
   EXPECT_EQ(sh(sweep + " --dry-run", &log), 2) << log;  // validation: a point is invalid
   EXPECT_NE(log.find("en2_initnew"), std::string::npos) << log;
@@ -171,7 +171,7 @@ TEST(SweepRun, AnInterruptedSweepStopsItsRunsAndSaysSo) {
   if (pid == 0) {
     const std::string file = (t.dir / "sweep.toml").string();
     ::freopen(log.c_str(), "w", stdout);
-    ::execl(test_paths::binary, "chutelab", "sweep", file.c_str(), "--jobs", "2", "--threads-per-run", "1", "--out",
+    ::execl(test_paths::binary, "chutelab", "sweep", file.c_str(), "--jobs", "2", "--threads", "1", "--out",
             out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }

@@ -111,7 +111,7 @@ TEST(SweepChain, WarmStartsFromTheRightPointResumesMidChainAndMpiAgrees) {
   write(t.dir / "tiny.toml", kTinyScene);
   write(t.dir / "sweep.toml", chain_sweep(t.dir, kChainSweep));
   const fs::path out = t.dir / "local";
-  const std::string sweep = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --threads-per-run 1";
+  const std::string sweep = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -j 1";
   std::string log;
   ASSERT_EQ(sh(sweep + " --jobs 2 --out " + out.string(), &log), 0) << log;
   auto rows = table_by_point(out / "table.csv");
@@ -188,7 +188,7 @@ TEST(SweepChain, AFailedPointEndsItsChainAndTheOtherBranchGoesOn) {
                                                   "labels = [\"a\", \"b\", \"c\", \"d\"]\nname = \"p\"\n"
                                                   "chain = true\nstart = 0.88\n"));
   std::string log;
-  EXPECT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --threads-per-run 1 --out " +
+  EXPECT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -j 1 --out " +
                    (t.dir / "out").string(), &log), 1) << log;
   auto rows = table_by_point(t.dir / "out" / "table.csv");
   EXPECT_EQ(rows["pb"].at("status"), "ok");

@@ -259,7 +259,7 @@ int reproduce(const ReproduceOptions& opt) {
   for (auto& [t, j] : priced) {
     std::vector<std::string> args = {o.exe, "sweep", (fs::path(o.sweeps_dir) / j.sweep_file).string(), "--out",
                                      (fs::path(o.out) / j.folder).string(), "--jobs", std::to_string(o.jobs),
-                                     "--threads-per-run", "1"};
+                                     "--threads", "1"};
     if (o.fidelity == "paper") args.insert(args.end(), {"--fidelity", "paper"});
     if (o.quiet) args.push_back("--quiet");
     std::vector<char*> argv;

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "model/number_text.hpp"
 #include "studies/sweep/sweep_names.hpp"
 
 // The compare table comes with the profile module (src/measure/run_table); without it a sweep
@@ -39,12 +40,7 @@ std::string json_cell(const nlohmann::json& v) {
   return v.dump();  // numbers: shortest text that reads back to the same double
 }
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return number_text(v); }  // shortest round-trip
 
 // Scalars of v under prefix, nested objects flattened with dots; lists are left out.
 void flatten(const nlohmann::json& v, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
