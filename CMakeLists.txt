@@ -146,8 +146,9 @@ install(TARGETS chutelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scenes)
 install(DIRECTORY bench/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/bench)
 install(FILES scripts/reproduction_check.py DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scripts)
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+set(CHUTELAB_DOCDIR ${CMAKE_INSTALL_DATADIR}/doc/chutelab)  # GNUInstallDirs' DOCDIR would be doc/ChuteLab
+install(FILES README.md DESTINATION ${CHUTELAB_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CHUTELAB_DOCDIR})
 # The man page, from the command line's own help (chutelab man): it never disagrees with --help.
 set(MAN_PAGE ${CMAKE_BINARY_DIR}/chutelab.1.gz)
 add_custom_command(OUTPUT ${MAN_PAGE}

@@ -255,8 +255,10 @@ std::vector<int> place_legends(vtkRenderWindow* win, vtkContextScene* scene, con
     covered[k] = points_under(charts[k], f.panels[k], box[k], fs);
   };
   for (std::size_t k = 0; k < charts.size(); ++k) {
-    settled[k] = !f.panels[k].legend || !f.place_legends;
-    if (f.panels[k].legend) measure(k);  // at VTK's place, the top right
+    // A panel without data shows no legend (and VTK cannot measure one it never drew).
+    const bool shown = f.panels[k].legend && charts[k]->GetShowLegend();
+    settled[k] = !shown || !f.place_legends;
+    if (shown) measure(k);  // at VTK's place, the top right
     settled[k] = settled[k] || covered[k] == 0;
   }
   for (int corner = 1; corner <= 4; ++corner) {

@@ -121,7 +121,9 @@ TEST_F(Resume, SigkillAtARandomMomentThenResumeIsBitIdentical) {
                 ref_wall);
     bool finished = false;
     const int rc = run_and_stop(dir, SIGKILL, delay, &finished, &out);
-    if (finished) continue;  // ended before the kill: try an earlier moment
+    // Ended before the kill, or killed after its results were complete (while drawing its
+    // plots, the last thing a run does): try an earlier moment.
+    if (finished || fs::exists(dir + "/final_state.h5")) continue;
     EXPECT_EQ(rc, 128 + SIGKILL) << out;
     killed = true;
   }

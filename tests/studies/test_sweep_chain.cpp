@@ -221,7 +221,7 @@ TEST(SweepChain, TheBranchAboveTheStartRunsBesideTheBranchBelow) {
     return at == std::string::npos ? std::string::npos : std::size_t(std::count(log.begin(), log.begin() + long(at), '\n'));
   };
   std::string log;
-  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --jobs 2 --threads-per-run 1 --out " +
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -J 2 -j 1 --out " +
                    (t.dir / "two").string(), &log), 0) << log;
   const std::size_t start_a = line_of(log, "start pa"), start_c = line_of(log, "start pc");
   const std::size_t end_b = line_of(log, " pb: ok"), end_a = line_of(log, " pa: ok"), end_c = line_of(log, " pc: ok");
@@ -234,7 +234,7 @@ TEST(SweepChain, TheBranchAboveTheStartRunsBesideTheBranchBelow) {
   EXPECT_EQ(rows["pc"].at("starts_from"), "pb");
   EXPECT_EQ(rows["pd"].at("starts_from"), "pc");
   // One job: the chain's own order, and the same final states as with two (same parents).
-  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " --jobs 1 --threads-per-run 1 --out " +
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -J 1 -j 1 --out " +
                    (t.dir / "one").string(), &log), 0) << log;
   EXPECT_LT(line_of(log, " pa: ok"), line_of(log, "start pc")) << log;
   for (const char* p : {"pa", "pb", "pc", "pd"})

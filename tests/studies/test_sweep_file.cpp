@@ -271,9 +271,11 @@ values = [0.2, 0.5, 0.8]
   EXPECT_EQ(z.columns[1], "contact.mu");
   EXPECT_EQ(z.cell(0, "zeta"), "0.4");
   EXPECT_EQ(z.cell(1, "zeta_over_max"), "1");           // 0.6 is the θ = 24 maximum
-  EXPECT_EQ(z.cell(0, "zeta_over_max"), "0.6666666667");
-  EXPECT_EQ(z.cell(2, "zeta_over_max"), "0.4166666667");  // 0.25 / 0.6
+  // Shortest round-trip text: the CSV holds the exact double (0.4 / 0.6).
+  EXPECT_EQ(z.cell(0, "zeta_over_max"), "0.6666666666666667");
+  EXPECT_EQ(std::stod(z.cell(0, "zeta_over_max")), 0.4 / 0.6);
+  EXPECT_EQ(z.cell(2, "zeta_over_max"), "0.4166666666666667");  // 0.25 / 0.6
   EXPECT_EQ(z.cell(4, "zeta"), "0.66");
-  EXPECT_EQ(z.cell(3, "zeta_over_max"), "0.7575757576");  // 0.5 / 0.66
+  EXPECT_EQ(z.cell(3, "zeta_over_max"), "0.7575757575757576");  // 0.5 / 0.66
 }
 
