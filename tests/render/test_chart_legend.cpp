@@ -22,9 +22,14 @@ Figure phase_diagram(bool place) {
   p.x_title = "theta (deg)";
   p.y_title = "H / d";
   p.legend = true;
-  Curve flowing{{21, 22, 23}, {20, 14, 20}, "flowing (steady)", {0, 114, 178}, false, true};
-  Curve arrested{{19, 20, 21}, {10, 14, 8}, "arrested", {213, 94, 0}, false, true};
-  Curve stop{{22}, {12}, "theta_stop(H) fit", {0, 0, 0}, true, false};  // one point: no line, no entry
+  auto curve = [](std::vector<double> x, std::vector<double> y, const char* label, Rgb colour, bool line, bool points) {
+    Curve c;
+    c.x = std::move(x), c.y = std::move(y), c.label = label, c.colour = colour, c.line = line, c.points = points;
+    return c;
+  };
+  const Curve flowing = curve({21, 22, 23}, {20, 14, 20}, "flowing (steady)", {0, 114, 178}, false, true);
+  const Curve arrested = curve({19, 20, 21}, {10, 14, 8}, "arrested", {213, 94, 0}, false, true);
+  const Curve stop = curve({22}, {12}, "theta_stop(H) fit", {0, 0, 0}, true, false);  // one point: no line, no entry
   p.curves = {flowing, arrested, stop};
   f.panels = {p};
   return f;
