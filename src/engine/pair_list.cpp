@@ -118,7 +118,7 @@ void NeighborBuilder::make_grid(Grains& g, const Box& box, PairList& list) {
   list.start[0] = 0;
 }
 
-// Pairs (i, j > i) within r_i + r_j + skin of the grains [n t / T, n (t + 1) / T), into the
+// Pairs (i, j > i) within r_i + r_j + skin of the grains [n t / nthreads, n (t + 1) / nthreads), into the
 // thread's buffer; list.start[i + 1] holds the count of row i until join_offsets. The stencil
 // is walked row by row (three cells along x; contiguous in memory once sorted), and rows or
 // cells holding only lower indices are skipped whole. Candidates are kept without a
@@ -289,28 +289,28 @@ void NeighborBuilder::carry_history(int tid, int threads, PairList& list) const 
 }
 
 void NeighborBuilder::build(Grains& g, const Box& box, PairList& list) {
-  const int T = std::max(1, opt_.threads);
-  if (static_cast<int>(tbuf_.size()) < T) tbuf_.resize(T);
+  const int nthreads = std::max(1, opt_.threads);
+  if (static_cast<int>(tbuf_.size()) < nthreads) tbuf_.resize(nthreads);
   make_grid(g, box, list);
   // (The grid and the sort serial: a parallel region costs more to wake, under a passive wait
   // policy, than these passes over the grains.)
-#pragma omp parallel num_threads(T)
-  scan(omp_get_thread_num(), T, g, box, list);
-  join_offsets(T, list);
-#pragma omp parallel num_threads(T)
+#pragma omp parallel num_threads(nthreads)
+  scan(omp_get_thread_num(), nthreads, g, box, list);
+  join_offsets(nthreads, list);
+#pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
-    join(t, T, g, list);
+    join(t, nthreads, g, list);
 #pragma omp barrier
-    carry_history(t, T, list);
+    carry_history(t, nthreads, list);
   }
   ++builds_;
 }
 
 bool NeighborBuilder::build_in_team(int tid, Grains& g, const Box& box, PairList& list, const TeamMeet& meet) {
-  const int T = std::max(1, opt_.threads);
+  const int nthreads = std::max(1, opt_.threads);
   if (tid == 0) {
-    if (static_cast<int>(tbuf_.size()) < T) tbuf_.resize(T);
+    if (static_cast<int>(tbuf_.size()) < nthreads) tbuf_.resize(nthreads);
     try {
       make_grid(g, box, list);
     } catch (...) {
@@ -319,13 +319,13 @@ bool NeighborBuilder::build_in_team(int tid, Grains& g, const Box& box, PairList
   }
   meet();
   if (error_) return false;
-  scan(tid, T, g, box, list);
+  scan(tid, nthreads, g, box, list);
   meet();
-  if (tid == 0) join_offsets(T, list);
+  if (tid == 0) join_offsets(nthreads, list);
   meet();
-  join(tid, T, g, list);
+  join(tid, nthreads, g, list);
   meet();
-  carry_history(tid, T, list);
+  carry_history(tid, nthreads, list);
   meet();
   if (tid == 0) ++builds_;
   return true;

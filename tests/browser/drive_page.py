@@ -243,6 +243,9 @@ def main():
                 fail(f"chart {cid} looks empty in the screenshot ({dark:.2%} ink)")
             print(f"screenshot: {cid} has {dark:.1%} ink", flush=True)
         page.js("document.getElementById('pause').click(), true")  # resume, as a class would
+        # The click posts asynchronously: wait until the server runs again, or the driver's end
+        # (and the test's quit) can overtake the resume and leave it out of commands.log.
+        page.wait("fetch('/api/state' + location.search).then(r => r.json()).then(s => !s.paused)", "the flow to resume")
         print("PASS", flush=True)
     finally:
         proc.terminate()
