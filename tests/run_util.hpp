@@ -60,6 +60,15 @@ inline std::string read_file(const std::string& path) {
   o << f.rdbuf();
   return o.str();
 }
+// Whether a command's output says s.
+inline bool has(const std::string& out, const std::string& s) { return out.find(s) != std::string::npos; }
+// A folder's entries, sorted, to see that a refused command changed nothing.
+inline std::vector<std::string> listing(const std::string& dir) {
+  std::vector<std::string> v;
+  for (auto& e : fs::recursive_directory_iterator(dir)) v.push_back(e.path().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
 
 // Waits (up to timeout) until pred() is true; returns whether it became true.
 template <class P>

@@ -20,14 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_util;
 
-bool has(const std::string& out, const std::string& s) { return out.find(s) != std::string::npos; }
-
-std::vector<std::string> listing(const std::string& dir) {
-  std::vector<std::string> v;
-  for (auto& e : fs::recursive_directory_iterator(dir)) v.push_back(e.path().string());
-  std::sort(v.begin(), v.end());
-  return v;
-}
 
 // A finished tiny run with two VTK frames; its folder is the input below and must not change.
 std::string vtk_run() {

@@ -18,14 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_util;
 
-bool has(const std::string& out, const std::string& s) { return out.find(s) != std::string::npos; }
-
-std::vector<std::string> listing(const std::string& dir) {
-  std::vector<std::string> v;
-  for (auto& e : fs::recursive_directory_iterator(dir)) v.push_back(e.path().string());
-  std::sort(v.begin(), v.end());
-  return v;
-}
 
 // A finished tiny run (its final_state.h5 is the initial_state of the cases below).
 std::string finished_run() {
