@@ -24,25 +24,33 @@ BIN=$ROOT/bin/chutelab
 mkdir -p "$ROOT/bin" "$ROOT/logs"
 
 # Each entry: sweep file, folder, and optionally the sweep's --jobs (default 1). Lane A runs at
-# nice 10, lane B at nice 19: when the machine is busy, the figures come first.
-# lane A: the μ figures (H = 20: 2,530 flowing grains, ~1 s per τ at k0/100)
+# autogroup nice 5, lane B at 8 (`nice` alone does not reach across sessions where the kernel
+# groups processes by session, as on the development machine): when the machine is busy, the
+# validation and Fig. 2 come first. A sweep's later entries may reuse an earlier entry's folder (Fig. 10
+# reuses the Figs. 8-9 chain) only in the same lane.
+# lane A: the validation of the stopping rule, then the μ figures (H = 20: 2,530 flowing grains,
+# ~0.44 CPU s per τ at k0/100)
 LANE_A=(
+  "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
   "fig08-09_mu.toml fig08-10-mu 2"      # Figs. 8-9: one chain of 9 at 27.5°, forking at 0.5 (2 jobs)
   "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: adds the 24° and 26° chains (reuses 27.5°)
-  "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
-# lane B: the validation of the stopping rule, then the profile figures, then Fig. 2
+# lane B: Fig. 2 (decided runs only: no measuring stage), then the profile figures, then k0/10
 LANE_B=(
-  "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
-  "fig02_phase_diagram.toml fig02-phase-diagram"  # theta_stop(H) by bisection, 7 heights
+  "fig02_phase_diagram.toml fig02-phase-diagram 2"  # theta_stop(H) by bisection, 7 heights
   "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
   "fig03-07b_height.toml fig03-07b-height"        # H = 15 ... 50, fresh starts
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
+  "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
 
 run_lane() {  # name, nice level, then "file folder [jobs]" entries
   local name=$1 level=$2
   shift 2
+  # The lane's own session is its scheduling group: its nice level is the group's, and plain
+  # nice as well, where the kernel has no autogroups.
+  echo "$level" > /proc/self/autogroup 2>/dev/null || true
+  renice -n "$level" -p $$ >/dev/null
   exec 9>"$ROOT/lane-$name.lock"
   flock -n 9 || { echo "lane $name is running already"; return 0; }
   for entry in "$@"; do
@@ -50,7 +58,7 @@ run_lane() {  # name, nice level, then "file folder [jobs]" entries
     local file=$1 out=$2 jobs=${3:-1}
     [ -f "$SCENES/$file" ] || { echo "$(date -u +%FT%TZ) skip $file (not in this checkout)"; continue; }
     echo "$(date -u +%FT%TZ) start $file -> $ROOT/$out"
-    nice -n "$level" "$BIN" sweep "$SCENES/$file" --out "$ROOT/$out" --jobs "$jobs" --threads-per-run 1 --quiet
+    "$BIN" sweep "$SCENES/$file" --out "$ROOT/$out" --jobs "$jobs" --threads 1 --quiet
     local rc=$?
     echo "$(date -u +%FT%TZ) end $file: exit code $rc"
     [ $rc -eq 3 ] && { echo "interrupted: rerun scripts/reproduce-long.sh to continue"; return 3; }
@@ -94,6 +102,6 @@ esac
 [ -x "$BIN" ] || { echo "error: no $BIN: run $0 --install first" >&2; exit 2; }
 export -f run_lane
 export ROOT SCENES BIN
-setsid nohup bash -c "$(declare -p LANE_A); run_lane A 10 \"\${LANE_A[@]}\"" >>"$ROOT/logs/lane-A.log" 2>&1 </dev/null &
-setsid nohup bash -c "$(declare -p LANE_B); run_lane B 19 \"\${LANE_B[@]}\"" >>"$ROOT/logs/lane-B.log" 2>&1 </dev/null &
+setsid nohup bash -c "$(declare -p LANE_A); run_lane A 5 \"\${LANE_A[@]}\"" >>"$ROOT/logs/lane-A.log" 2>&1 </dev/null &
+setsid nohup bash -c "$(declare -p LANE_B); run_lane B 8 \"\${LANE_B[@]}\"" >>"$ROOT/logs/lane-B.log" 2>&1 </dev/null &
 echo "lanes started (logs: $ROOT/logs/lane-A.log, lane-B.log; sweeps under $ROOT)"
