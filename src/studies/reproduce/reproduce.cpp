@@ -47,7 +47,8 @@ namespace {
 
 // The durations of a point's stages: erase, the longest relaxation and measurement.
 struct Durations {
-  double erase = 0, relax = 0, measure = 0;
+  double erase = 0, relax = 0, measure = 0;  // the longest of each
+  double relax_min = 0, measure_min = 0;     // no end condition is judged before these
 };
 Durations durations_of(const std::string& base, const std::vector<std::string>& sets) {
   Durations d;
@@ -55,8 +56,13 @@ Durations durations_of(const std::string& base, const std::vector<std::string>& 
   for (std::size_t i = 0; i < c.stages.size(); ++i) {
     const Stage& st = c.stages[i];
     if (st.name == "erase") d.erase = st.duration;
-    else if (st.measure) d.measure += st.duration;
-    else d.relax += st.duration;
+    else if (st.measure) {
+      d.measure += st.duration;
+      d.measure_min += st.min_duration;
+    } else {
+      d.relax += st.duration;
+      d.relax_min += st.min_duration;
+    }
   }
   return d;
 }
@@ -144,7 +150,10 @@ double estimate_sweep_seconds(const std::string& sweep_file, const std::string& 
       t = d.erase + std::max(0, bisection_runs(s.bisect) - done) * std::min(c.decide, d.relax);
     } else {
       const bool warm = s.points[i].parent >= 0;
-      t = (warm ? 0.0 : d.erase) + std::min(warm ? c.relax_warm : c.relax_fresh, d.relax) + std::min(c.measure, d.measure);
+      // The typical time, but never under the stage's minimum nor over its longest.
+      const auto bounded = [](double typical, double lo, double hi) { return std::min(std::max(typical, lo), hi); };
+      t = (warm ? 0.0 : d.erase) + bounded(warm ? c.relax_warm : c.relax_fresh, d.relax_min, d.relax) +
+          bounded(c.measure, d.measure_min, d.measure);
     }
     total += particles_of(pl.params, m) * (t / pl.params.dt) / rate_of(pl.params, m);
   }

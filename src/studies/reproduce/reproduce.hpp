@@ -20,15 +20,16 @@ struct FigureJob {
 const std::vector<FigureJob>& paper_figures();
 
 // What a run of the adaptive protocol costs, in simulated time, for the dry run's estimate. The
-// relaxation and measurement times are those of the first fast-fidelity runs of scenes/converged/
-// (H = 20, θ = 27.5°; docs/reproduction.md, "Time to figure"): μ = 0.5 from the erase relaxed in
-// 589 τ, μ = 0.4 warm-started from it in 446 τ, both measured to 2 % in the minimum 100 τ. The
-// bisection's decision time is an estimate (no bisection run had finished). A point's
-// relaxation and measurement never exceed their longest durations.
+// relaxation times are those of the Figs. 8-9 chain at the fast fidelity (H = 20, θ = 27.5°;
+// docs/reproduction.md, "Time to figure"): μ = 0.5 from the erase relaxed in 589 τ, its
+// warm-started neighbours in about 450 τ. The measurement is that of the protocol: every depth
+// average reaches 2 % well before the stage's minimum (800 τ in scenes/converged/), so the minimum
+// is what a point costs. The bisection's decision time is an estimate. A point's relaxation and
+// measurement are never under their stage's minimum nor over its longest duration.
 struct AdaptiveCost {
   double relax_fresh = 590.0;   // sqrt(d/g) after the erase stage, to the trend test's verdict
   double relax_warm = 450.0;    // from a neighbouring steady state (a chain's later points)
-  double measure = 100.0;       // to converge_tol = 2 %
+  double measure = 100.0;       // to converge_tol = 2 % (below the stage's minimum in practice)
   double decide = 150.0;        // a bisection run: to arrest for good or a sustained flow (estimate)
 };
 
