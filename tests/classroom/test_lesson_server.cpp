@@ -44,7 +44,7 @@ TEST(LessonServer, ServesThePageAndItsFilesFromMemoryOnly) {
   EXPECT_NE(r->body.find("<canvas"), std::string::npos);
   EXPECT_EQ(r->body.find("http://"), std::string::npos) << "the page loads nothing from elsewhere";
   EXPECT_EQ(r->body.find("https://"), std::string::npos);
-  for (const char* p : {"/app.js", "/charts.js", "/style.css"}) {
+  for (const char* p : {"/app.js", "/client.js", "/charts.js", "/panels.js", "/style.css"}) {
     r = c.Get(p);
     ASSERT_TRUE(r) << p;
     EXPECT_EQ(r->status, 200) << p;

@@ -3,25 +3,8 @@
 // one-line commands to every panel or, with ?panel=K, to the panel chosen.
 "use strict";
 
-const token = new URLSearchParams(location.search).get("token");
-const withToken = path => (token ? path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token) : path);
-const $ = id => document.getElementById(id);
-const fmt = (x, d = 3) => (x === null || x === undefined || !Number.isFinite(x) ? "–" : x.toPrecision(d));
 const QUANTITIES = [["vx", "⟨V_x⟩ / √(gd)"], ["T", "⟨T⟩ / gd"], ["chi", "⟨χ⟩ sliding"], ["Zc", "⟨Z_c⟩ per grain"]];
-
-let etag = null, state = null, dragging = null;
 const shown = [];  // picture version shown in each card
-
-async function send(line, panel) {
-  const q = panel > 0 ? "?panel=" + panel : "";
-  try {
-    const r = await fetch(withToken("/api/command" + q), { method: "POST", body: line, headers: { "Content-Type": "text/plain" } });
-    const j = await r.json();
-    $("message").textContent = r.ok ? "" : j.error;
-  } catch (e) {
-    $("message").textContent = "the server does not answer (" + e + ")";
-  }
-}
 
 function card(k) {
   const c = document.createElement("section");
@@ -73,10 +56,7 @@ function showPanel(p, k) {
 function showControls(s) {
   s.panels.forEach((p, i) => { $("target").options[i + 1].textContent = `panel ${i + 1} (μ = ${fmt(p.mu, 2)})`; });
   const k = +$("target").value, p = s.panels[Math.max(1, k) - 1];
-  for (const [key, v] of [["mu", p.mu], ["theta", p.theta_deg], ["e_n", p.e_n]]) {
-    $(key + "-out").textContent = fmt(v);
-    if (dragging !== key) $(key).value = v;
-  }
+  Client.showSliders(p.mu, p.theta_deg, p.e_n);
   $("pause").textContent = s.paused ? "resume" : "pause";
   $("color").value = p.color;
   const rate = s.panels.reduce((a, q) => a + q.steps_per_s, 0);
@@ -84,45 +64,18 @@ function showControls(s) {
     `${s.paused ? "paused" : "running"} · ${Math.round(rate)} steps/s in all`;
 }
 
-function showParadox(s) {
-  const pts = s.paradox.points;
-  Charts.errors($("paradox-vx"), pts.map(p => ({ x: p.mu, y: p.vx, err: p.vx_err, current: p.current })), "grain friction μ");
-  Charts.errors($("paradox-T"), pts.map(p => ({ x: p.mu, y: p.T, err: p.T_err, current: p.current })), "grain friction μ");
-}
-
 function show(s) {
   layout(s);
   s.panels.forEach((p, i) => showPanel(p, i + 1));
   showControls(s);
-  showParadox(s);
+  Client.showParadox(s.paradox.points);
 }
 
-async function poll() {
-  try {
-    const r = await fetch(withToken("/api/state"), { headers: etag ? { "If-None-Match": etag } : {} });
-    if (r.status === 200) {
-      etag = r.headers.get("ETag");
-      state = await r.json();
-      if (!state.panels) $("status").textContent = "this server runs one flow: open / without panels.html";
-      else show(state);
-    } else if (r.status !== 304) {
-      $("status").textContent = (await r.json()).error;
-    }
-  } catch (e) {
-    $("status").textContent = "the server does not answer; is `chutelab serve --panels` still running?";
-  }
-  setTimeout(poll, 400);
+function showState(s) {
+  if (!s.panels) $("status").textContent = "this server runs one flow: open / without panels.html";
+  else show(s);
 }
 
-for (const k of ["mu", "theta", "e_n"]) {
-  const el = $(k);
-  el.addEventListener("input", () => { dragging = k; $(k + "-out").textContent = fmt(+el.value); });
-  el.addEventListener("change", () => { dragging = null; send(`set ${k} ${el.value}`, +$("target").value); });
-}
-$("target").addEventListener("change", () => state && showControls(state));
-$("pause").addEventListener("click", () => send(state && state.paused ? "resume" : "pause", 0));
-$("snapshot").addEventListener("click", () => send("snapshot", +$("target").value));
-$("reset").addEventListener("click", () => send("reset", +$("target").value));
-$("color").addEventListener("change", () => send("color " + $("color").value, +$("target").value));
-window.addEventListener("resize", () => state && show(state));
-poll();
+Client.wireControls(() => +$("target").value, show);
+$("target").addEventListener("change", () => Client.state && showControls(Client.state));
+Client.poll(showState, "chutelab serve --panels");
