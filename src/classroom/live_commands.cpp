@@ -1,5 +1,8 @@
 #include "classroom/live_commands.hpp"
 
+#include <poll.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -103,6 +106,35 @@ std::optional<CommandInbox::Item> CommandInbox::pop() {
 void CommandInbox::wait_for(std::chrono::milliseconds ms) {
   std::unique_lock<std::mutex> lock(m_);
   cv_.wait_for(lock, ms, [&] { return !items_.empty(); });
+}
+
+void CommandFeed::take(const bool& paused, const Apply& apply) {
+  while (auto item = inbox_->pop()) apply(item->line, item->source);
+  pollfd pfd{0, POLLIN, 0};
+  while (stdin_open_ && ::poll(&pfd, 1, paused ? 100 : 0) > 0) {
+    char buf[512];
+    const ssize_t r = ::read(0, buf, sizeof buf);
+    if (r <= 0) {
+      stdin_open_ = false;
+      break;
+    }
+    pending_.append(buf, static_cast<std::size_t>(r));
+    std::size_t nl;
+    while ((nl = pending_.find('\n')) != std::string::npos) {
+      const std::string one = pending_.substr(0, nl);
+      pending_.erase(0, nl + 1);
+      apply(one, "stdin");
+    }
+  }
+}
+
+void CommandFeed::idle() {
+  if (!stdin_open_) inbox_->wait_for(std::chrono::milliseconds(100));
+}
+
+void CommandFeed::finish(const Apply& apply) {
+  if (!pending_.empty()) apply(pending_, "stdin");
+  pending_.clear();
 }
 
 }  // namespace chute

@@ -50,4 +50,25 @@ class CommandInbox {
   std::size_t capacity_;
 };
 
+// Where a lesson's commands come from between two chunks of steps: first the inbox (the web
+// server's), then what standard input has ready, never blocking a running flow. One per lesson
+// loop: `live` and `serve --panels` take their commands the same way.
+class CommandFeed {
+ public:
+  using Apply = std::function<void(const std::string& line, const std::string& source)>;
+  CommandFeed(CommandInbox& inbox, bool read_stdin) : inbox_(&inbox), stdin_open_(read_stdin) {}
+  // Hands every waiting line to apply. `paused` is read after the inbox's lines (one of them may
+  // pause): a paused lesson waits up to 100 ms on standard input for its next line.
+  void take(const bool& paused, const Apply& apply);
+  // A paused lesson with standard input closed waits on the inbox instead (up to 100 ms).
+  void idle();
+  // The last line of standard input if it ended without a newline.
+  void finish(const Apply& apply);
+
+ private:
+  CommandInbox* inbox_;
+  bool stdin_open_;
+  std::string pending_;  // standard input read but not yet a whole line
+};
+
 }  // namespace chute

@@ -1,8 +1,5 @@
 #include "classroom/live_session.hpp"
 
-#include <poll.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -56,25 +53,6 @@ std::vector<std::pair<double, std::string>> read_command_log(const std::string& 
     script.emplace_back(std::stod(tt.substr(2)), first == std::string::npos ? "" : rest.substr(first));
   }
   return script;
-}
-
-void read_ready_lines(bool idle, bool* open, std::string* pending, const std::function<void(const std::string&)>& line) {
-  pollfd pfd{0, POLLIN, 0};
-  while (*open && ::poll(&pfd, 1, idle ? 100 : 0) > 0) {
-    char buf[512];
-    const ssize_t r = ::read(0, buf, sizeof buf);
-    if (r <= 0) {
-      *open = false;
-      break;
-    }
-    pending->append(buf, static_cast<std::size_t>(r));
-    std::size_t nl;
-    while ((nl = pending->find('\n')) != std::string::npos) {
-      const std::string one = pending->substr(0, nl);
-      pending->erase(0, nl + 1);
-      line(one);
-    }
-  }
 }
 
 LiveSession::LiveSession(Engine& e, LiveOptions opt, FrameRenderer render, LayerEstimator est,
@@ -256,17 +234,16 @@ int LiveSession::run() {
   const auto chunk = std::max<std::int64_t>(1, std::min<std::int64_t>(frame_steps - 1, 200));
   const double t_end = opt_.duration > 0 ? e_->time() + opt_.duration : INFINITY;
   start();
-  std::string pending;
-  bool stdin_open = opt_.read_stdin;
+  CommandFeed feed(inbox_, opt_.read_stdin);
+  const auto take = [this](const std::string& line, const std::string& source) { apply(line, source); };
   std::int64_t since_frame = 0;
   while (!quit_ && e_->time() < t_end) {
     while (script_pos_ < script_.size() && script_[script_pos_].first <= e_->time() + 0.5 * dt)
       apply(script_[script_pos_++].second, "replay");
-    while (auto item = inbox_.pop()) apply(item->line, item->source);
-    if (stdin_open) read_ready_lines(paused_, &stdin_open, &pending, [this](const std::string& l) { apply(l, "stdin"); });
+    feed.take(paused_, take);
     if (quit_) break;
     if (paused_) {
-      if (!stdin_open) inbox_.wait_for(std::chrono::milliseconds(100));
+      feed.idle();
       continue;
     }
     const auto t0 = wall_clock::now();
@@ -279,7 +256,7 @@ int LiveSession::run() {
     run_steps_ += chunk;
     run_wall_s_ += std::chrono::duration<double>(wall_clock::now() - t0).count();
   }
-  if (!pending.empty()) apply(pending, "stdin");
+  feed.finish(take);
   finish();
   return 0;
 }

@@ -63,10 +63,6 @@ struct LiveOptions {
 // Lines of a commands.log ("t=12.500000 step=1234 set mu 0.8"): (time, command) in order.
 std::vector<std::pair<double, std::string>> read_command_log(const std::string& path);
 
-// Reads what standard input has ready without blocking (waiting up to 100 ms when `idle`),
-// handing each complete line to `line`; *open turns false at end of input.
-void read_ready_lines(bool idle, bool* open, std::string* pending, const std::function<void(const std::string&)>& line);
-
 class LiveSession {
  public:
   // e is the Run's engine; after a reset the session runs one of its own.

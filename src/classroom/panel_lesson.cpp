@@ -223,15 +223,14 @@ int PanelLesson::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   const double t_end = opt_.duration > 0 ? t_ + opt_.duration : INFINITY;
   double next_frame = t_ + opt_.frame_interval;
-  std::string pending;
-  bool stdin_open = opt_.read_stdin;
+  CommandFeed feed(inbox_, opt_.read_stdin);
+  const auto take = [this](const std::string& line, const std::string& source) { apply(line, source); };
   while (!quit_ && t_ < t_end) {
     while (next_line < script.size() && script[next_line].first <= t_ + 1e-9) apply(script[next_line++].second, "replay");
-    while (auto item = inbox_.pop()) apply(item->line, item->source);
-    if (stdin_open) read_ready_lines(paused_, &stdin_open, &pending, [this](const std::string& l) { apply(l, "stdin"); });
+    feed.take(paused_, take);
     if (quit_) break;
     if (paused_) {
-      if (!stdin_open) inbox_.wait_for(std::chrono::milliseconds(100));
+      feed.idle();
       continue;
     }
     t_ = std::min(t_ + chunk, next_frame);
@@ -241,7 +240,7 @@ int PanelLesson::run() {
       next_frame += opt_.frame_interval;
     }
   }
-  if (!pending.empty()) apply(pending, "stdin");
+  feed.finish(take);
   for (auto& p : panels_) p->finish();
   publish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
