@@ -123,7 +123,9 @@ int bench_worker(const WorkerArgs& a) {
       for (const auto& t : p->threads)
         jp["threads"].push_back({{"steps", t.steps}, {"force_s", t.force}, {"update_s", t.update},
                                  {"halo_wait_s", t.halo_wait}, {"barrier_s", t.barrier}, {"rebuild_s", t.rebuild},
-                                 {"cpu_force_s", t.cpu_force}, {"cpu_update_s", t.cpu_update}});
+                                 {"cpu_force_s", t.cpu_force}, {"cpu_update_s", t.cpu_update},
+                                 {"cpu_halo_s", t.cpu_halo}, {"cpu_rebuild_s", t.cpu_rebuild},
+                                 {"halo_grains", t.halo_grains}, {"shared_grains", t.shared_grains}});
       j["step_profile"] = jp;
     }
     j["rss_growth_kb"] = double(rss1 - rss0);

@@ -379,7 +379,9 @@ bool Engine::StepLoop<L>::thread_step(int t, std::int64_t& sl, double& bound, La
   for (int u = 0; u < t; ++u)
     if (buf_.th[u].hi > buf_.th[t].begin) halo_flags[u].wait_for(sl);
   laps.lap(&StepProfile::Thread::halo_wait);
+  laps.cpu_begin();
   update_own(t, kick, mine, nthreads_ > 1, Share::Halo);
+  laps.cpu_end(&StepProfile::Thread::cpu_halo);
   laps.lap(&StepProfile::Thread::update);
   barrier.wait();
   if (t == 0) {
@@ -387,7 +389,11 @@ bool Engine::StepLoop<L>::thread_step(int t, std::int64_t& sl, double& bound, La
     ++e_.step_;
     e_.time_ += dt_;
   }
-  if (laps.get()) ++laps.get()->steps;
+  if (StepProfile::Thread* p = laps.get()) {
+    ++p->steps;
+    p->halo_grains += static_cast<std::int64_t>(buf_.th[t].hi - buf_.th[t].end);
+    p->shared_grains += static_cast<std::int64_t>(buf_.th[t].shared - buf_.th[t].begin);
+  }
   bool again = false;
   if (kick == Kick::Between) {
     if (t == 0) add_gravity_work(sl);
@@ -400,7 +406,10 @@ bool Engine::StepLoop<L>::thread_step(int t, std::int64_t& sl, double& bound, La
   laps.lap(&StepProfile::Thread::barrier);
   if (kick == Kick::Last || sl >= stop_at) return false;
   if (again) {
-    if (!rebuild_in_team(t, laps)) return false;
+    laps.cpu_begin();
+    const bool built = rebuild_in_team(t, laps);
+    laps.cpu_end(&StepProfile::Thread::cpu_rebuild);
+    if (!built) return false;
     bound = 0.0;
     if (t == 0 && prof_) ++prof_->team_builds;
   }

@@ -59,8 +59,9 @@ struct ForceBuffers {
   std::vector<ThreadScratch> th;
   std::vector<std::int32_t> row;   // grain i of each listed pair (the flat touch test's input)
   std::vector<std::int64_t> cost;  // prefix sums of the grains' cost estimates (threads > 1)
+  std::vector<std::int32_t> reach; // [i + 1]: how far rows 0..i reach (one past their highest j; threads > 1)
   std::size_t bytes() const {
-    std::size_t b = (row.capacity() + 2 * cost.capacity()) * 4;
+    std::size_t b = (row.capacity() + 2 * cost.capacity() + reach.capacity()) * 4;
     for (const auto& t : th) b += t.bytes();
     return b;
   }
@@ -72,6 +73,14 @@ struct ForceBuffers {
 // never results beyond round-off.
 struct SplitWeights {
   static constexpr std::int64_t pair = 2, touching = 12, flowing = 4, frozen = 1;
+  // The extra cost of each grain of a halo (grains [e, reach) of a split at e), on the thread
+  // below, which reads those grains after their owner moved them, and on the thread above,
+  // which adds the halo forces and moves them after the one below read them: cache lines that
+  // change core every step (on the 2-core Zen 5 of docs/performance.md thread 1's halo share of
+  // the update costs ~20 ns per grain against ~5 for one of its own grains). Chosen by
+  // measurement: 2 / 10 against 0 / 0 and 10 / 10, the busier thread's CPU time per step 2-3 %
+  // lower on both paper workloads.
+  static constexpr std::int64_t halo_below = 2, halo_above = 10;
 };
 
 namespace detail {
@@ -92,18 +101,58 @@ inline std::int64_t grain_cost(const Grains& g, const PairList& list, const Vec3
 }
 
 // Splits grains [0, n) into `threads` contiguous ranges of about equal cost, given each grain's
-// cost in cost[1..n]; leaves the prefix sums in cost.
+// cost in cost[1..n] and how far each row reaches in reach[1..n]; leaves the prefix sums in cost
+// and the prefix maxima in reach. A split at e makes a halo, grains [e, reach[e]), whose cost
+// (SplitWeights::halo_*) falls on both threads beside it; its size depends on where in a cell
+// layer e falls (a split at a layer's start: one layer; inside a layer: the rest of it and
+// most of the next, through the periodic y wrap). So each split is chosen, near the point that
+// balances the grains' costs alone, where the larger of the thread's cost and the mean cost of
+// the threads above (halo costs included) is least.
 inline void split_by_cost(std::size_t n, int threads, ForceBuffers& buf) {
   buf.cost[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) buf.cost[i + 1] += buf.cost[i];
+  buf.reach[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    buf.cost[i + 1] += buf.cost[i];
+    buf.reach[i + 1] = std::max(buf.reach[i + 1], buf.reach[i]);
+  }
+  const std::int64_t* C = buf.cost.data();
+  const std::int64_t lo_w = SplitWeights::halo_below, up_w = SplitWeights::halo_above;
+  // The halo of a split at e (the grains above e that rows below e reach).
+  auto halo = [&](std::size_t e) {
+    return static_cast<std::int64_t>(std::min(n, std::max(e, static_cast<std::size_t>(buf.reach[e]))) - e);
+  };
   std::size_t prev = 0;
+  std::int64_t below = 0;  // the halo cost thread t carries from the split below it
   for (int t = 0; t < threads; ++t) {
     std::size_t e = n;
     if (t + 1 < threads) {
-      const std::int64_t target = buf.cost[n] * (t + 1) / threads;
-      e = static_cast<std::size_t>(std::lower_bound(buf.cost.begin(), buf.cost.begin() + n + 1, target) -
-                                   buf.cost.begin());
-      e = std::max(prev, std::min(e, n));
+      const int above = threads - t - 1;
+      const std::int64_t target = C[prev] + (C[n] - C[prev]) / (above + 1);
+      const std::size_t mid = std::max(
+          prev, static_cast<std::size_t>(std::lower_bound(C + prev, C + n + 1, target) - C));
+      // Weighted by the thread counts, so that the comparison stays in integers. The splits
+      // still to come are counted with the halo of the plain split here.
+      const std::int64_t later = (above - 1) * (lo_w + up_w) * halo(mid);
+      auto worst = [&](std::size_t e2) {
+        const std::int64_t h = halo(e2);
+        const std::int64_t own = C[e2] - C[prev] + below + lo_w * h;
+        const std::int64_t rest = C[n] - C[e2] + up_w * h + later;
+        return std::max(own * above, rest);
+      };
+      // (No empty range while there are grains to share.)
+      const std::size_t w = static_cast<std::size_t>(2 * halo(mid)) + 64;
+      const std::size_t first = std::min(mid, prev + 1);
+      const std::size_t a = mid > first + w ? mid - w : first, b = std::min(n, mid + w);
+      e = mid;
+      std::int64_t best = worst(mid);
+      for (std::size_t k = a; k <= b; ++k) {
+        const std::int64_t v = worst(k);
+        if (v < best) {
+          best = v;
+          e = k;
+        }
+      }
+      below = up_w * std::min<std::int64_t>(halo(e), static_cast<std::int64_t>(n - e));
     }
     buf.th[t].begin = prev;
     buf.th[t].end = e;
@@ -381,6 +430,7 @@ inline void prepare_size(const Grains& g, const PairList& list, int threads, For
   if (static_cast<int>(buf.th.size()) < threads) buf.th.resize(threads);
   buf.row.resize(list.size());
   buf.cost.resize(g.size() + 1);
+  buf.reach.resize(g.size() + 1);
 }
 // Grains [n t / T, n (t + 1) / T): their pairs' grain i, and (threads > 1) their cost estimates
 // (the same whatever thread computes them).
@@ -388,8 +438,15 @@ inline void prepare_rows(int tid, int threads, const Grains& g, const PairList& 
                          ForceBuffers& buf, const Vec3* x) {
   const std::size_t n = g.size();
   for (std::size_t i = n * tid / threads; i < n * (tid + 1) / threads; ++i) {
-    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) buf.row[p] = static_cast<std::int32_t>(i);
-    if (threads > 1) buf.cost[i + 1] = detail::grain_cost(g, list, x, box.lx, box.ly, i);
+    std::int32_t far = 0;
+    for (auto p = list.start[i]; p < list.start[i + 1]; ++p) {
+      buf.row[p] = static_cast<std::int32_t>(i);
+      far = std::max(far, list.j[p] + 1);
+    }
+    if (threads > 1) {
+      buf.cost[i + 1] = detail::grain_cost(g, list, x, box.lx, box.ly, i);
+      buf.reach[i + 1] = far;
+    }
   }
 }
 inline void prepare_split(std::size_t n, int threads, ForceBuffers& buf) {

@@ -15,8 +15,12 @@ struct StepProfile {
     double barrier = 0;     // waiting for the others at a step's end and at the rebuild test
     double rebuild = 0;     // neighbour rebuilds and the new split inside the team, waits included
     double cpu_force = 0;   // thread CPU s of the kernel: the work, whatever the preemption
-    double cpu_update = 0;  // thread CPU s of the update
+    double cpu_update = 0;  // thread CPU s of the update of the grains only it reaches
+    double cpu_halo = 0;    // thread CPU s of the update of its grains in a lower thread's halo
+    double cpu_rebuild = 0; // thread CPU s of the rebuilds inside the team, waits included
     std::int64_t steps = 0;
+    std::int64_t halo_grains = 0;    // summed over steps: grains in its halo (its pairs reach, a higher thread owns)
+    std::int64_t shared_grains = 0;  // summed over steps: its grains in a lower thread's halo
   };
   std::vector<Thread> threads;
   double outside_s = 0;          // wall s of the step loop outside its parallel team

@@ -231,15 +231,16 @@ TEST(EngineRegression, StoredKineticEnergyOfAShortRun) {
 
 // With several threads the forces of a grain are summed in an order fixed by the split of the
 // grains among threads, which the engine takes from the list alone: a run gives the same bits
-// however its steps are split into calls, and again when repeated (5 threads: oversubscribed
-// on a 2-core machine). `d` advances one step per call, so each of its rebuilds runs before a
+// however its steps are split into calls, and again when repeated (5 and 8 threads:
+// oversubscribed on a 2-core machine; at 8 a slab is thinner than the pairs' reach, so a
+// thread's halo spans several threads' grains). `d` advances one step per call, so each of its rebuilds runs before a
 // call's team starts, by NeighborBuilder::build; `a` rebuilds inside its team
 // (build_in_team): the same list and split, the same bits.
 TEST(EngineThreads, SameBitsHoweverStepsAreSplitIntoCalls) {
   const Box box{6.0, 6.0};
   ModelParams m = tu::model(2e4, 0.7, 0.5);
   m.dt = contact_time(2e4, 0.5, 0.7) / 40.0;
-  for (int threads : {2, 3, 5}) {
+  for (int threads : {2, 3, 5, 8}) {
     Engine a(pile(5), box, m, tu::options(threads, 0.15)), b(pile(5), box, m, tu::options(threads, 0.15)),
         c(pile(5), box, m, tu::options(threads, 0.15)), d(pile(5), box, m, tu::options(threads, 0.15));
     for (Engine* e : {&a, &b, &c, &d}) tilt(*e, 26.0);
@@ -293,6 +294,13 @@ TEST(EngineThreads, StepProfileChangesNoBit) {
     EXPECT_GT(t.force, 0.0);
     EXPECT_GT(t.cpu_force, 0.0);
   }
+  // Thread 0's pairs reach into thread 1's grains: its halo, which thread 1 moves last.
+  EXPECT_GT(p.threads[0].halo_grains, 0);
+  EXPECT_EQ(p.threads[0].shared_grains, 0);
+  EXPECT_EQ(p.threads[1].halo_grains, 0);
+  EXPECT_GT(p.threads[1].shared_grains, 0);
+  EXPECT_GT(p.threads[1].cpu_halo, 0.0);
+  for (const auto& t : p.threads) EXPECT_GT(t.cpu_rebuild, 0.0);  // every thread takes part in a team's rebuild
   EXPECT_EQ(p.builds, timed.neighbor_builds() - 1);  // all but the constructor's
   EXPECT_GE(p.team_builds, 1);
   EXPECT_LE(p.team_builds, p.builds);
