@@ -135,6 +135,20 @@ chutelab_layer(classroom classroom chutelab_run PkgConfig::HTTPLIB)
 target_sources(chutelab_classroom PRIVATE ${PAGE_ASSETS_CPP})
 chutelab_layer(bench bench chutelab_run)
 chutelab_layer(cli cli chutelab_studies chutelab_classroom chutelab_bench CLI11::CLI11)
+# The commands' files are mostly CLI11 (header-only in Debian 12; its templates are 5.5 of the
+# 7.8 CPU s of a command's file even at -O0): its header is parsed once for the layer (a
+# precompiled header), and the layer is compiled at -O1, since option parsing runs once per
+# command. 115 -> 76 CPU s for the 15 files (docs/demo.md, "Building for the demo"). With
+# ccache, set its sloppiness to pch_defines,time_macros or these files are never cached.
+option(CHUTELAB_PCH "Precompile CLI11 for the command layer" ON)
+if(CHUTELAB_PCH)
+  target_precompile_headers(chutelab_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+endif()
+target_compile_options(chutelab_cli PRIVATE -O1)
+# GCC 12 at -O3 with AVX-512 inlines Eigen's dense products and LU into the θ_stop fit and warns,
+# inside its own avx512fintrin.h, that a register lane "may be used uninitialised" (hundreds of
+# lines): a known false positive of the intrinsics' undefined starting values. Off for that file.
+set_source_files_properties(src/studies/sweep/theta_stop_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 add_executable(chutelab src/cli/main.cpp)
 target_link_libraries(chutelab PRIVATE chutelab_cli)
 # The off-screen GL shim resolves GLX entry points from the executable itself.
