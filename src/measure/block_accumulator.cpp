@@ -177,4 +177,45 @@ Estimate jackknife(const std::vector<Chunk>& chunks, std::size_t from,
   return e;
 }
 
+ChunkTrend chunk_trend(const std::vector<Chunk>& chunks, std::size_t from,
+                  const std::function<std::vector<double>(const ProfileSums&)>& estimate) {
+  ChunkTrend tr;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> t;
+  std::vector<std::vector<double>> y;
+  for (std::size_t k = from; k < chunks.size(); ++k) {
+    t.push_back(0.5 * (chunks[k].t_first + chunks[k].t_last));
+    y.push_back(estimate(chunks[k].sums));
+  }
+  const std::size_t n = y.empty() ? 0 : y.front().size(), m = t.size();
+  tr.slope.assign(n, nan);
+  tr.error.assign(n, nan);
+  if (m < 3) return tr;
+  double tm = 0;
+  for (double x : t) tm += x / double(m);
+  double stt = 0;
+  for (double x : t) stt += (x - tm) * (x - tm);
+  if (!(stt > 0)) return tr;
+  for (std::size_t q = 0; q < n; ++q) {
+    double ym = 0;
+    bool ok = true;
+    for (const auto& v : y) {
+      if (v.size() <= q || !std::isfinite(v[q])) { ok = false; break; }
+      ym += v[q] / double(m);
+    }
+    if (!ok) continue;
+    double sty = 0;
+    for (std::size_t k = 0; k < m; ++k) sty += (t[k] - tm) * (y[k][q] - ym);
+    const double b = sty / stt;
+    double rss = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double r = y[k][q] - ym - b * (t[k] - tm);
+      rss += r * r;
+    }
+    tr.slope[q] = b;
+    tr.error[q] = std::sqrt(rss / double(m - 2) / stt);
+  }
+  return tr;
+}
+
 }  // namespace chute

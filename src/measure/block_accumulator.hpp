@@ -63,4 +63,17 @@ struct Estimate {
 Estimate jackknife(const std::vector<Chunk>& chunks, std::size_t from_chunk,
                    const std::function<std::vector<double>(const ProfileSums&)>& estimate);
 
+// The linear trend of every output of `estimate` across a window: each chunk's own estimate
+// against the chunk's mid-time, fitted with a straight line (equal weights: chunks of a window
+// are equally long but for the newest). slope per unit time and its standard error from the
+// scatter about the line, as if the chunks were independent (so, like the jackknife, honest
+// only with chunks longer than the correlation time). NaN with fewer than three chunks or where
+// a chunk's estimate is not finite. A steady window has a slope within a few errors of zero; a
+// flow still creeping towards its plateau does not (docs/measurements.md, "Drift").
+struct ChunkTrend {
+  std::vector<double> slope, error;
+};
+ChunkTrend chunk_trend(const std::vector<Chunk>& chunks, std::size_t from_chunk,
+                  const std::function<std::vector<double>(const ProfileSums&)>& estimate);
+
 }  // namespace chute

@@ -39,6 +39,12 @@ ProfileReport ProfileObserver::report_from(std::size_t from, const RegimeVerdict
   r.samples = all.samples;
   r.value = estimate_profiles(all, ctx);
   r.error = unflatten(e.error, r.value);
+  r.drift = chunk_trend(ch, from, [&](const ProfileSums& s) {
+    const Derived d = estimate_profiles(s, ctx).der;
+    return std::vector<double>{d.phi, d.vx, d.T, d.Zc, d.chi};
+  });
+  for (auto* v : {&r.drift.slope, &r.drift.error})
+    for (double& x : *v) x *= 1000.0;
   const double dt = r.t_end - r.t_start;
   if (dt > 0) {
     const EnergyTally &a = ch[from].tally_first, &b = ch.back().tally_last;
@@ -118,6 +124,13 @@ void add_profile_summary(const ProfileReport& r, const ProfileOptions& o, nlohma
                      {"Zc", num(d.Zc)},   {"chi", num(d.chi)}, {"zeta", num(d.zeta)}};
   sum["averages_err"] = {{"phi", num(e.phi)}, {"vx", num(e.vx)}, {"T", num(e.T)},
                          {"Zc", num(e.Zc)},   {"chi", num(e.chi)}, {"zeta", num(e.zeta)}};
+  const char* names[] = {"phi", "vx", "T", "Zc", "chi"};
+  sum["averages_drift"] = nlohmann::json::object();
+  sum["averages_drift_err"] = nlohmann::json::object();
+  for (std::size_t q = 0; q < r.drift.slope.size() && q < 5; ++q) {
+    sum["averages_drift"][names[q]] = num(r.drift.slope[q]);
+    sum["averages_drift_err"][names[q]] = num(r.drift.error[q]);
+  }
   sum["bagnold"] = {{"A", num(d.bagnold_A)}, {"r2", num(d.bagnold_r2)}, {"A_err", num(e.bagnold_A)},
                     {"H", num(d.bagnold_H)}, {"H_source", o.est.bagnold_nominal ? "nominal" : "measured"}};
   sum["H_measured"] = num(d.H_measured);

@@ -35,6 +35,9 @@ struct ProfileReport {
   bool from_steady_onset = false;
   // Exact rates over the window from the engine's energy tallies, per unit base area.
   double exact_sliding = 0, exact_normal = 0, exact_tangential = 0, exact_gravity = 0;
+  // The depth averages' drift over the window (per 1000 time units) and its error: phi, vx,
+  // T, Zc, chi in that order (chunk_trend over the window's blocks).
+  ChunkTrend drift;
 };
 
 class ProfileObserver : public Observer {

@@ -219,6 +219,43 @@ TEST(BlockErrors, JackknifeOfAMeanIsTheStandardErrorOfBlockMeans) {
   EXPECT_EQ(acc.first_chunk_from(2.5), 2u);
 }
 
+TEST(BlockErrors, TrendAcrossBlocksFindsACreepAndNotAPlateau) {
+  // One grain, one bin; block b (of unit length, mid-time b + 0.5 after merging rules keep
+  // one sample per chunk) holds v_x = u_b. A line u = 1 + 0.01 t plus alternating noise of
+  // ±0.002 has slope 0.01 found within its error, and the error is the scatter's; a plateau
+  // with the same noise has a slope within two errors of zero.
+  SnapFixture f;
+  f.box = Box{4.0, 4.0};
+  const auto a = f.add(1, 1, 0.5, 0.5);
+  SamplerOptions so;
+  so.bins = DepthBins::make(1.0, 0.0);
+  so.n_hist = 0;
+  const EstimatorContext c = context(f, so.bins);
+  const auto vx = [&](const ProfileSums& s) { return estimate_profiles(s, c).prof.vx; };
+  for (const double slope : {0.01, 0.0}) {
+    BlockAccumulator acc(chan::count(0), 8);
+    ProfileSample x;
+    for (int b = 0; b < 8; ++b) {
+      f.g.v[a] = Vec3(1.0 + slope * b + (b % 2 ? 0.002 : -0.002), 0, 0);
+      sample_profiles(f.snap(), so, x);
+      acc.add(x, double(b), f.energy);
+    }
+    const ChunkTrend tr = chunk_trend(acc.chunks(), 0, vx);
+    ASSERT_EQ(tr.slope.size(), 1u);
+    EXPECT_GT(tr.error[0], 0.0);
+    EXPECT_LT(tr.error[0], 0.001);
+    EXPECT_NEAR(tr.slope[0], slope, 2 * tr.error[0]) << slope;
+  }
+  // Fewer than three blocks: no trend.
+  BlockAccumulator two(chan::count(0), 8);
+  ProfileSample x;
+  for (int b = 0; b < 2; ++b) {
+    sample_profiles(f.snap(), so, x);
+    two.add(x, double(b), f.energy);
+  }
+  EXPECT_TRUE(std::isnan(chunk_trend(two.chunks(), 0, vx).slope[0]));
+}
+
 // An in-memory checkpoint archive.
 struct MemArchive : Archive {
   std::map<std::string, std::vector<double>> m;
