@@ -19,7 +19,7 @@ for dir in "${!FILE[@]}"; do
   [ -d "$ROOT/$dir" ] || continue
   scene=$ROOT/scenes/${FILE[$dir]}
   [ -f "$scene" ] || scene=$REPO/scenes/converged/${FILE[$dir]}
-  nice "$BIN" sweep "$scene" --out "$ROOT/$dir" --collect --threads-per-run 1 || continue
+  nice "$BIN" sweep "$scene" --out "$ROOT/$dir" --collect --threads 1 || continue
   mkdir -p "$DEST/$dir/plots"
   for f in table.csv figure.json theta_stop.csv theta_stop_fit.json zeta.csv; do
     [ -f "$ROOT/$dir/$f" ] && cp "$ROOT/$dir/$f" "$DEST/$dir/"
