@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "measure/error_text.hpp"
 #include "model/number_text.hpp"
 
 namespace chute {
@@ -67,14 +68,6 @@ int RunTable::column(const std::string& name) const {
   return -1;
 }
 
-namespace {
-// On the terminal six digits are enough to read; the CSV keeps every digit.
-std::string display(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
 
 RunTable build_run_table(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
   RunTable t;
@@ -158,10 +151,18 @@ std::string run_table_text(const RunTable& t, bool all) {
   std::vector<std::size_t> shown;
   for (std::size_t c = 0; c < t.columns.size(); ++c)
     if (all || run_columns()[c].brief) shown.push_back(c);
+  // On the terminal a measured value (one with an X_err column) to the precision its error
+  // supports, the error to two digits, anything else to six; the CSV keeps every digit.
+  std::vector<int> err_col(t.columns.size(), -1);
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    const std::string& n = t.columns[c];
+    err_col[c] = n.size() > 4 && n.compare(n.size() - 4, 4, "_err") == 0 ? static_cast<int>(c) : t.column(n + "_err");
+  }
   std::vector<std::vector<std::string>> cells = t.cells;
   for (std::size_t r = 0; r < cells.size(); ++r)
     for (std::size_t c = 0; c < cells[r].size(); ++c)
-      if (std::isfinite(t.values[r][c])) cells[r][c] = display(t.values[r][c]);
+      if (std::isfinite(t.values[r][c]))
+        cells[r][c] = number_to_error(t.values[r][c], err_col[c] < 0 ? NAN : t.values[r][err_col[c]]);
   std::vector<std::size_t> width(t.columns.size(), 0);
   for (auto c : shown) {
     width[c] = t.columns[c].size();

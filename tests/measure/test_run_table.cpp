@@ -43,6 +43,21 @@ TEST(RunTable, ReadsParametersAndAveragesFromSummaries) {
   EXPECT_EQ(text.find("phi_err"), std::string::npos);  // brief columns only
 }
 
+TEST(RunTable, PrintsAMeasuredValueToThePrecisionItsErrorSupports) {
+  nlohmann::json s = summary(24, 0.5, "steady", 0.583421, 0.3, 2.0);
+  s["averages_err"] = {{"phi", 0.0042}, {"vx", 0.21}};
+  s["averages"]["vx"] = 3.0512;
+  s["H_measured"] = 19.87654321;  // no error column: six digits
+  const RunTable t = build_run_table(std::vector<std::pair<std::string, nlohmann::json>>{{"a", s}});
+  const std::string text = run_table_text(t, true);
+  EXPECT_NE(text.find("0.5834 "), std::string::npos) << text;
+  EXPECT_NE(text.find("0.0042 "), std::string::npos) << text;
+  EXPECT_NE(text.find("3.05 "), std::string::npos) << text;
+  EXPECT_EQ(text.find("3.0512"), std::string::npos) << text;
+  EXPECT_NE(text.find("19.8765"), std::string::npos) << text;
+  EXPECT_NE(run_table_csv(t).find(",0.583421,0.0042,3.0512,0.21,"), std::string::npos);  // the csv: every digit
+}
+
 TEST(RunTable, CompareCommandWritesCsvAndRefusesNonRuns) {
   const std::string dir = testing::temp_dir("compare");
   for (const char* r : {"r1", "r2"}) {

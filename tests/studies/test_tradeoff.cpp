@@ -196,6 +196,8 @@ TEST(TradeoffTable, DeviationsFromConstructedRunFolders) {
   plan.points[0].name = "reference";
   plan.points[1].name = "kn_k0-10";
   plan.points[1].axis = "k_n";
+  plan.points[1].lx = 6.0 * std::sqrt(0.5);  // (a box fraction's side: no short decimal form)
+  plan.points[1].k_n = 2e5 / 3;
   std::vector<PointResult> results(2);
   results[0].status = results[1].status = "ok";
   results[0].summary = summary(0.58, 0.004, 3.0, 0.1, 0.2, nullptr);
@@ -220,15 +222,27 @@ TEST(TradeoffTable, DeviationsFromConstructedRunFolders) {
   const SweepTable t = tradeoff_table(rows);
   EXPECT_EQ(t.cell(1, "phi_significant"), "1");
   EXPECT_EQ(t.cell(1, "vx_significant"), "0");
-  EXPECT_EQ(t.cell(1, "profile_phi_l2"), "0.05");
+  EXPECT_EQ(std::stod(t.cell(1, "profile_phi_l2")), prof.dev);  // 0.05 to round-off, every digit kept
   EXPECT_EQ(t.cell(1, "cpu_s"), "1.5");
   EXPECT_EQ(t.cell(1, "particle_steps"), "150000");
   EXPECT_EQ(t.cell(1, "particle_steps_per_cpu_s"), "100000");
   EXPECT_EQ(t.cell(1, "overlap_rule_ok"), "1");
   EXPECT_EQ(t.cell(0, "phi"), "0.58");
+  // The csv: every number in its shortest form that reads back to the same double.
+  for (const char* c : {"lx", "k_n", "phi_dev", "phi_sigma", "profile_phi_sigma"})
+    EXPECT_GT(t.cell(1, c).size(), 10u) << c << " = " << t.cell(1, c);  // more than %.6g's digits
+  EXPECT_EQ(std::stod(t.cell(1, "lx")), plan.points[1].lx);
+  EXPECT_EQ(std::stod(t.cell(1, "k_n")), plan.points[1].k_n);
+  EXPECT_EQ(std::stod(t.cell(1, "phi_dev")), find(rows[1].averages, "phi").dev);
+  EXPECT_EQ(std::stod(t.cell(1, "phi_sigma")), find(rows[1].averages, "phi").sigma);
+  EXPECT_EQ(std::stod(t.cell(1, "profile_phi_sigma")), prof.sigma);
+  EXPECT_EQ(t.cell(1, "wall_s"), "2");
+  EXPECT_EQ(t.cell(1, "threads"), "1");
+  // The printed table: each deviation to two digits of its σ.
   const std::string text = tradeoff_text(rows);
-  EXPECT_NE(text.find("+3.45*"), std::string::npos);  // φ: 3.45 %, significant
-  EXPECT_NE(text.find("+3.33 "), std::string::npos);  // V_x: within the noise
+  EXPECT_NE(text.find("+3.45*"), std::string::npos) << text;  // φ: 3.45 % ± 0.86 %, significant
+  EXPECT_NE(text.find("+3.3 "), std::string::npos) << text;   // V_x: 3.3 % ± 7.5 %, within the noise
+  EXPECT_EQ(text.find("+3.33"), std::string::npos) << text;
   // Without a finished reference there is nothing to compare.
   results[0].status = "failed";
   EXPECT_EQ(tradeoff_rows(plan, results, dir)[1].note, "the reference run did not finish");

@@ -8,6 +8,7 @@
 #include "run/configure.hpp"
 #include "studies/sweep/sweep_fidelity.hpp"
 #include "io/scene.hpp"
+#include "model/number_text.hpp"
 
 namespace chute {
 
@@ -15,12 +16,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Folder names and settings (labels): six digits, names stable for a study that is resumed.
+// Values set in the runs' scenes and in messages: the shortest exact form (number_text), so
+// that a run has the box and stiffness that tradeoff.csv reports.
 std::string num(double v) {
   std::ostringstream o;
   o.precision(6);
   o << v;
   return o.str();
 }
+std::string exact(double v) { return number_text(v); }
 
 // Folder-name text: no '/' and no '+'.
 std::string folder_text(std::string s) {
@@ -34,8 +39,8 @@ void check_ladder(const std::string& axis, const std::vector<double>& v, double 
   if (v.empty()) throw SceneError("--" + axis, "the ladder is empty; allowed: one or more " + std::string(what));
   for (double x : v)
     if (!std::isfinite(x) || x < lo || x > hi)
-      throw SceneError("--" + axis, "value " + num(x) + " is out of range; allowed: " + what + " in [" + num(lo) +
-                                        ", " + num(hi) + "]");
+      throw SceneError("--" + axis, "value " + exact(x) + " is out of range; allowed: " + what + " in [" + exact(lo) +
+                                        ", " + exact(hi) + "]");
 }
 
 double scene_duration(const Scene& sc, const char* stage, const char* key) {
@@ -75,9 +80,9 @@ void add_preparation_runs(TradeoffPlan& p, const TradeoffOptions& o, const Scene
     if (found < 0) {
       SweepPoint pp;
       pp.name = "prepare_" + folder_text(num(t.lx)) + "x" + folder_text(num(t.ly));
-      pp.sets = {"box.lx=" + num(t.lx), "box.ly=" + num(t.ly),
-                 "contact.k_n=" + num(o.prepare_k_n > 0 ? o.prepare_k_n : sc.num("contact.k_n")),
-                 "time.n_c=" + num(o.prepare_n_c), "time.dt=0"};
+      pp.sets = {"box.lx=" + exact(t.lx), "box.ly=" + exact(t.ly),
+                 "contact.k_n=" + exact(o.prepare_k_n > 0 ? o.prepare_k_n : sc.num("contact.k_n")),
+                 "time.n_c=" + exact(o.prepare_n_c), "time.dt=0"};
       for (auto& kv : fidelity_field_overrides("relax_duration", o.prepare, stages)) pp.sets.push_back(kv);
       for (auto& kv : fidelity_field_overrides("measure_duration", 0.0, stages)) pp.sets.push_back(kv);
       pp.sets.push_back("name=\"" + p.name + "-" + pp.name + "\"");
@@ -96,8 +101,8 @@ void add_ladder_points(TradeoffPlan& p, const std::vector<std::string>& stages, 
   for (const auto& t : p.points) {
     SweepPoint pt;
     pt.name = t.name;
-    pt.sets = {"contact.k_n=" + num(t.k_n), "time.n_c=" + num(t.n_c), "time.dt=0", "box.lx=" + num(t.lx),
-               "box.ly=" + num(t.ly)};
+    pt.sets = {"contact.k_n=" + exact(t.k_n), "time.n_c=" + exact(t.n_c), "time.dt=0", "box.lx=" + exact(t.lx),
+               "box.ly=" + exact(t.ly)};
     for (auto& kv : fidelity_field_overrides("measure_duration", t.t_avg, stages)) pt.sets.push_back(kv);
     for (auto& kv : fidelity_field_overrides("relax_duration", t.t_relax, stages)) pt.sets.push_back(kv);
     if (t.prepare >= 0) {
@@ -125,7 +130,7 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   check_ladder("n-c", o.n_c, 1.0, 1e6, "steps per contact time");
   check_ladder("box", o.box, 1e-3, 100.0, "fractions of the scene's base area");
   check_ladder("t-avg", o.t_avg, 1e-3, 100.0, "fractions of the scene's averaging time");
-  if (!(o.prepare >= 0)) throw SceneError("--prepare", "value " + num(o.prepare) + " is negative");
+  if (!(o.prepare >= 0)) throw SceneError("--prepare", "value " + exact(o.prepare) + " is negative");
 
   TradeoffPlan p;
   std::error_code ec;
@@ -142,7 +147,7 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   // derives it per pair, per_mass damping from e_n unless the scene fixes contact.gamma_n.
   const bool varies_k = std::find(o.axes.begin(), o.axes.end(), "k_n") != o.axes.end() || o.k_n.size() == 1;
   if (varies_k && sc.str("contact.damping") == "per_mass" && sc.num("contact.gamma_n") > 0)
-    throw SceneError("contact.gamma_n", "value " + num(sc.num("contact.gamma_n")) +
+    throw SceneError("contact.gamma_n", "value " + exact(sc.num("contact.gamma_n")) +
                                             " fixes the damping, so e_n would change with k_n across the study; "
                                             "allowed: 0 (derive γ_n from e_n at every stiffness)");
   const bool warm = o.prepare > 0;

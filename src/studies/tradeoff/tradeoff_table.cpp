@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "io/profile_files.hpp"
+#include "measure/error_text.hpp"
+#include "model/number_text.hpp"
 
 namespace chute {
 
@@ -13,7 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.6g") {
+// tradeoff.csv: every number in its shortest round-trip form, whole numbers as integers
+// (100000, not 1e+05); "" when there is none.
+std::string csv_num(double v) { return std::isfinite(v) ? integer_text(v) : ""; }
+// The printed table: fixed decimals.
+std::string fmt(double v, const char* f) {
   if (!std::isfinite(v)) return "";
   char b[48];
   std::snprintf(b, sizeof b, f, v);
@@ -32,7 +38,8 @@ std::string text_at(const nlohmann::json& j, const char* pointer) {
   const auto& v = j.at(p);
   if (v.is_string()) return v.get<std::string>();
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-  return v.is_number() ? fmt(v.get<double>()) : "";
+  if (v.is_number_integer()) return v.dump();
+  return v.is_number() ? csv_num(v.get<double>()) : "";
 }
 
 std::string significance(const Deviation& d) {
@@ -115,10 +122,10 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
     // This run's own particle-steps (`steps` counts on from the initial state's step).
     const double psteps = std::round(at(s, "/particle_steps_per_s") * wall);
     std::vector<std::string> c = {p.name, p.axis.empty() ? "reference" : p.axis, p.setting, r.status,
-                                  fmt(p.k_n), fmt(p.n_c), text_at(s, "/dt"), fmt(p.lx), fmt(p.ly), fmt(p.t_relax),
-                                  fmt(p.t_avg), fmt(n_total), text_at(s, "/steps"), fmt(psteps),
-                                  text_at(s, "/threads"), fmt(wall), fmt(cpu), text_at(s, "/particle_steps_per_s"),
-                                  fmt(psteps / cpu), text_at(s, "/regime"),
+                                  csv_num(p.k_n), csv_num(p.n_c), text_at(s, "/dt"), csv_num(p.lx), csv_num(p.ly),
+                                  csv_num(p.t_relax), csv_num(p.t_avg), csv_num(n_total), text_at(s, "/steps"),
+                                  csv_num(psteps), text_at(s, "/threads"), csv_num(wall), csv_num(cpu),
+                                  text_at(s, "/particle_steps_per_s"), csv_num(psteps / cpu), text_at(s, "/regime"),
                                   text_at(s, "/health/overlap_mean"), text_at(s, "/health/overlap_max"),
                                   text_at(s, "/health/overlap_rule_ok"), text_at(s, "/health/energy_residual")};
     const std::vector<std::string> err_ptr = {"/averages_err/phi", "/averages_err/vx", "/averages_err/T",
@@ -130,8 +137,8 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
       c.push_back(text_at(s, val_ptr[k].c_str()));
       c.push_back(text_at(s, err_ptr[k].c_str()));
       if (k < r.averages.size()) {
-        c.push_back(fmt(r.averages[k].dev));
-        c.push_back(fmt(r.averages[k].sigma));
+        c.push_back(csv_num(r.averages[k].dev));
+        c.push_back(csv_num(r.averages[k].sigma));
         c.push_back(significance(r.averages[k]));
       } else {
         c.insert(c.end(), 3, "");
@@ -139,8 +146,8 @@ SweepTable tradeoff_table(const std::vector<TradeoffRow>& rows) {
     }
     for (std::size_t k = 0; k < profile_deviation_names().size(); ++k) {
       if (k < r.profiles.size()) {
-        c.push_back(fmt(r.profiles[k].dev));
-        c.push_back(fmt(r.profiles[k].sigma));
+        c.push_back(csv_num(r.profiles[k].dev));
+        c.push_back(csv_num(r.profiles[k].sigma));
         c.push_back(significance(r.profiles[k]));
         c.push_back(std::to_string(r.profiles[k].bins));
       } else {
@@ -159,10 +166,14 @@ std::string tradeoff_text(const std::vector<TradeoffRow>& rows) {
   for (const auto& a : deviation_averages()) head.push_back(a == "bagnold_A" ? "A %" : a + " %");
   for (const auto& p : tradeoff_main_profiles()) head.push_back("L2 " + p + " %");
   cells.push_back(head);
+  // A deviation to the precision its noise supports (two digits of σ), two decimals when σ is
+  // unknown.
   auto pct = [](const Deviation& d) {
     if (!std::isfinite(d.dev)) return std::string("-");
     const int s = d.significant();
-    return fmt(100 * d.dev, "%+.2f") + (s > 0 ? "*" : s < 0 ? "?" : "");
+    const std::string v = std::isfinite(d.sigma) && d.sigma > 0 ? number_to_error(100 * d.dev, 100 * d.sigma)
+                                                                 : fmt(100 * d.dev, "%.2f");
+    return (v[0] == '-' ? v : "+" + v) + (s > 0 ? "*" : s < 0 ? "?" : "");
   };
   for (const auto& r : rows) {
     const nlohmann::json& s = r.summary;
