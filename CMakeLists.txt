@@ -9,7 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CHUTELAB_NATIVE "Tune for the build machine's CPU (-march=native); OFF: a portable build (x86-64 \
-baseline; the AVX/AVX-512 kernels give way to their portable fallbacks at compile time) as the .deb contains" ON)
+baseline, SSE2 packs and the scalar touch test) with its AVX-512 twin, as the .deb contains" ON)
+option(CHUTELAB_AVX512_TWIN "Portable builds (CHUTELAB_NATIVE=OFF) on x86-64: build the program a second time for \
+x86-64-v4 (AVX-512) and install it in libexec/chutelab; the installed portable binary starts it on a CPU that has \
+AVX-512 (src/run/install_paths.hpp)" ON)
+# Internal: the -march of the twin's own build (set by the portable build's ExternalProject below).
+set(CHUTELAB_ISA "" CACHE STRING "Build for this -march only: the AVX-512 twin of a portable build (internal)")
 option(CHUTELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CHUTELAB_TESTS "Build the GoogleTest suite" ON)
 option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
@@ -17,8 +22,14 @@ option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # sqrt without the errno branch (nothing reads errno), so the contact loop can vectorise.
 add_compile_options(-fno-math-errno)
-if(CHUTELAB_NATIVE AND NOT CHUTELAB_SANITIZE)
+if(CHUTELAB_ISA)
+  add_compile_options(-march=${CHUTELAB_ISA} -mtune=generic)
+  set(CHUTELAB_KERNELS ${CHUTELAB_ISA})
+elseif(CHUTELAB_NATIVE AND NOT CHUTELAB_SANITIZE)
   add_compile_options(-march=native)
+  set(CHUTELAB_KERNELS native)
+else()
+  set(CHUTELAB_KERNELS x86-64)
 endif()
 if(CHUTELAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
@@ -75,8 +86,20 @@ chutelab_layer(model model Eigen3::Eigen)
 target_compile_definitions(chutelab_model INTERFACE CHUTELAB_VERSION="${PROJECT_VERSION}")
 # The source tree's path goes into one file only (install_paths.cpp; tests/test_paths.cpp for the
 # tests): every other object is then the same in every checkout, and ccache shares it.
-set_source_files_properties(src/run/install_paths.cpp PROPERTIES
-  COMPILE_DEFINITIONS CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# So do the kernels' instruction set and, in a portable build, where its AVX-512 twin is installed.
+include(GNUInstallDirs)
+set(CHUTELAB_TWIN_BUILD OFF)
+if(NOT CHUTELAB_NATIVE AND CHUTELAB_AVX512_TWIN AND NOT CHUTELAB_ISA AND NOT CHUTELAB_SANITIZE AND NOT CHUTELAB_FUZZ
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(CHUTELAB_TWIN_BUILD ON)
+  set(CHUTELAB_TWIN_DIR ${CMAKE_INSTALL_LIBEXECDIR}/chutelab)
+  file(RELATIVE_PATH twin_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBEXECDIR}/chutelab/chutelab-x86-64-v4)
+endif()
+set(install_paths_defs CHUTELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CHUTELAB_KERNELS="${CHUTELAB_KERNELS}")
+if(CHUTELAB_TWIN_BUILD)
+  list(APPEND install_paths_defs CHUTELAB_TWIN="${twin_from_bin}")
+endif()
+set_source_files_properties(src/run/install_paths.cpp PROPERTIES COMPILE_DEFINITIONS "${install_paths_defs}")
 chutelab_layer(engine engine chutelab_model OpenMP::OpenMP_CXX)
 chutelab_layer(chute chute chutelab_engine)
 chutelab_layer(measure measure chutelab_engine nlohmann_json::nlohmann_json)
@@ -154,9 +177,40 @@ target_link_libraries(chutelab PRIVATE chutelab_cli)
 # The off-screen GL shim resolves GLX entry points from the executable itself.
 set_target_properties(chutelab PROPERTIES ENABLE_EXPORTS ON)
 
+# The AVX-512 twin's own build: the program only.
+if(CHUTELAB_ISA)
+  return()
+endif()
+
 # ---- installing: cmake --install BUILD [--prefix P]; a .deb: cpack -G DEB (scripts/package.sh) ----
-include(GNUInstallDirs)
 install(TARGETS chutelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(CHUTELAB_TWIN_BUILD)
+  # The same sources, configured again for x86-64-v4 (AVX-512: packs of 8, the packed touch test
+  # and neighbour scan) in twin-x86-64-v4/. Separate executables, not a second copy of the
+  # kernel objects in this one: the inline library code (Eigen, libstdc++) such objects hold
+  # would be merged by the linker with this binary's, and AVX-512 instructions could reach the
+  # portable path.
+  include(ExternalProject)
+  set(twin_launchers "")  # (ccache, where this build has it, from its cache or the environment)
+  foreach(lang C CXX)
+    if(CMAKE_${lang}_COMPILER_LAUNCHER)
+      list(APPEND twin_launchers -DCMAKE_${lang}_COMPILER_LAUNCHER=${CMAKE_${lang}_COMPILER_LAUNCHER})
+    elseif(DEFINED ENV{CMAKE_${lang}_COMPILER_LAUNCHER})
+      list(APPEND twin_launchers -DCMAKE_${lang}_COMPILER_LAUNCHER=$ENV{CMAKE_${lang}_COMPILER_LAUNCHER})
+    endif()
+  endforeach()
+  ExternalProject_Add(chutelab_twin
+    SOURCE_DIR ${CMAKE_SOURCE_DIR}
+    BINARY_DIR ${CMAKE_BINARY_DIR}/twin-x86-64-v4
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DCHUTELAB_ISA=x86-64-v4 -DCHUTELAB_NATIVE=OFF
+               -DCHUTELAB_TESTS=OFF -DCHUTELAB_MPI=${CHUTELAB_MPI}
+               -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+               ${twin_launchers}
+    BUILD_ALWAYS ON   # its sources are this tree's: its own make decides what is out of date
+    INSTALL_COMMAND "")
+  install(PROGRAMS ${CMAKE_BINARY_DIR}/twin-x86-64-v4/chutelab DESTINATION ${CHUTELAB_TWIN_DIR}
+          RENAME chutelab-x86-64-v4)
+endif()
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scenes)
 install(DIRECTORY bench/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/bench)
 install(FILES scripts/reproduction_check.py DESTINATION ${CMAKE_INSTALL_DATADIR}/chutelab/scripts)
@@ -173,6 +227,8 @@ add_custom_target(man_page ALL DEPENDS ${MAN_PAGE})
 install(FILES ${MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 if(CHUTELAB_NATIVE)
   message(STATUS "CHUTELAB_NATIVE=ON: tuned for this CPU; a package for other machines needs -DCHUTELAB_NATIVE=OFF")
+elseif(NOT CHUTELAB_TWIN_BUILD)
+  message(STATUS "Portable build without the AVX-512 twin: the SSE2 packs and scalar touch test everywhere")
 endif()
 set(CPACK_PACKAGE_NAME chutelab)
 set(CPACK_PACKAGE_CONTACT "ChuteLab developers <chutelab@localhost>")

@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
+#include "run/install_paths.hpp"
 
 namespace {
 // The classroom commands run on shared or busy machines, where OpenMP threads that spin while
@@ -24,13 +25,18 @@ void passive_omp_wait_for_classroom_commands(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A portable installation hands over to its AVX-512 build here when the CPU has AVX-512.
+  if (const int rc = chute::start_kernel_build(argv)) return rc;
   passive_omp_wait_for_classroom_commands(argc, argv);
   // Arrays of 256 KiB and more (grains, pair lists, history) in their own mappings, returned
   // to the system when freed: glibc's default raises this threshold after the first such free,
   // and the heap then keeps every outgrown copy of a growing pair list resident.
   ::mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   CLI::App app{"ChuteLab: DEM simulations of dense granular flows down a bumpy incline"};
-  app.set_version_flag("--version", std::string("chutelab ") + CHUTELAB_VERSION);
+  app.set_version_flag("--version", [] {  // (what runs, and where its shipped scenes are)
+    return std::string("chutelab ") + CHUTELAB_VERSION + " (kernels built for " + chute::kernel_build() +
+           "; scenes in " + chute::scenes_dir() + ")";
+  });
   app.require_subcommand(1);
   chute::add_run_commands(app);
   chute::add_keys_command(app);
