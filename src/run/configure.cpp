@@ -18,6 +18,7 @@
 #include "io/state_file.hpp"
 #include "model/number_text.hpp"
 #include "model/stable_hash.hpp"
+#include "run/install_paths.hpp"
 
 namespace chute {
 
@@ -158,11 +159,13 @@ std::string default_cache_dir() {
   return ".chutelab-cache";
 }
 
-// Everything the base depends on, so a cached base is reused only for the same recipe.
+// Everything the base depends on, so a cached base is reused only for the same recipe. The
+// kernels' build is part of it: the portable and x86-64-v4 builds of a package pour bases that
+// differ in their last bits, and a run must not depend on which of them filled the cache first.
 std::string base_recipe(const ChuteConfig& c) {
   std::ostringstream o;
   o.precision(17);
-  o << "v1 " << c.box.lx << ' ' << c.box.ly << ' ' << c.d_min << ' ' << c.d_max << ' ' << c.seed
+  o << "v1 " << kernel_build() << ' ' << c.box.lx << ' ' << c.box.ly << ' ' << c.d_min << ' ' << c.d_max << ' ' << c.seed
     << ' ' << c.base.depth << ' ' << c.base.pack_height << ' ' << c.base.k_n << ' ' << c.base.e_n
     << ' ' << c.base.mu << ' ' << c.base.settle_ke << ' ' << c.base.max_time << ' '
     << c.model.k_t / c.model.k_n << ' ' << c.neighbor.skin;

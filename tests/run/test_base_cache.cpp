@@ -8,6 +8,7 @@
 #include <string>
 
 #include "model/stable_hash.hpp"
+#include "run/install_paths.hpp"
 #include "run_util.hpp"
 
 namespace chute {
@@ -48,6 +49,9 @@ TEST(BaseCache, NamedByTheRecipesHashAndReusedOnlyWhenItsStoredKeyMatches) {
   EXPECT_EQ(files[1].string(), name + ".key");
   const std::string key = read_file(cache + "/" + name + ".key");
   EXPECT_EQ(name, "base-" + fnv1a64_hex(key) + ".h5");  // the name is the hash of the stored recipe
+  // The kernels' build is in the recipe: a package's portable and x86-64-v4 builds pour bases
+  // that differ in their last bits, and never take each other's.
+  EXPECT_EQ(key.rfind("v1 " + kernel_build() + " ", 0), 0u) << key;
   EXPECT_EQ(run("b"), "cache:" + cache + "/" + name);   // found again
   // A file under that name whose stored key is another recipe (a hash collision, or a cache
   // written by a differing recipe) is never taken for this one: the base is poured again.
