@@ -168,10 +168,6 @@ if(CHUTELAB_PCH)
   target_precompile_headers(chutelab_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string> <vector>)
 endif()
 target_compile_options(chutelab_cli PRIVATE -O1)
-# GCC 12 at -O3 with AVX-512 inlines Eigen's dense products and LU into the θ_stop fit and warns,
-# inside its own avx512fintrin.h, that a register lane "may be used uninitialised" (hundreds of
-# lines): a known false positive of the intrinsics' undefined starting values. Off for that file.
-set_source_files_properties(src/studies/sweep/theta_stop_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 add_executable(chutelab src/cli/main.cpp)
 target_link_libraries(chutelab PRIVATE chutelab_cli)
 # The off-screen GL shim resolves GLX entry points from the executable itself.

@@ -18,6 +18,14 @@ void ProfileObserver::observe(const Snapshot& s) {
   acc_.add(sample_, s.time, s.energy);
 }
 
+EstimatorContext ProfileObserver::estimator_context() const {
+  EstimatorContext ctx = opt_.est;
+  ctx.theta_deg = theta_deg_;
+  ctx.n_hist = opt_.sampler.n_hist;
+  ctx.bins = opt_.sampler.bins;
+  return ctx;
+}
+
 ProfileReport ProfileObserver::report_from(std::size_t from, const RegimeVerdict& v, bool steady) const {
   ProfileReport r;
   r.verdict = v;
@@ -30,21 +38,12 @@ ProfileReport ProfileObserver::report_from(std::size_t from, const RegimeVerdict
   r.t_start = ch[from].t_first;
   r.t_end = ch.back().t_last;
   r.theta_deg = theta_deg_;
-  EstimatorContext ctx = opt_.est;
-  ctx.theta_deg = theta_deg_;
-  ctx.n_hist = opt_.sampler.n_hist;
-  ctx.bins = opt_.sampler.bins;
+  const EstimatorContext ctx = estimator_context();
   const Estimate e = jackknife(ch, from, [&](const ProfileSums& s) { return flatten(estimate_profiles(s, ctx)); });
   const ProfileSums all = acc_.total(from);
   r.samples = all.samples;
   r.value = estimate_profiles(all, ctx);
   r.error = unflatten(e.error, r.value);
-  r.drift = chunk_trend(ch, from, [&](const ProfileSums& s) {
-    const Derived d = estimate_profiles(s, ctx).der;
-    return std::vector<double>{d.phi, d.vx, d.T, d.Zc, d.chi};
-  });
-  for (auto* v : {&r.drift.slope, &r.drift.error})
-    for (double& x : *v) x *= 1000.0;
   const double dt = r.t_end - r.t_start;
   if (dt > 0) {
     const EnergyTally &a = ch[from].tally_first, &b = ch.back().tally_last;
@@ -74,7 +73,16 @@ ProfileReport ProfileObserver::report() const {
     if (n >= 2 && from > n - 2) from = n - 2;
     steady = true;
   }
-  return report_from(from, v, steady);
+  ProfileReport r = report_from(from, v, steady);
+  if (!r.has_data) return r;
+  const EstimatorContext ctx = estimator_context();
+  r.drift = chunk_trend(acc_.chunks(), from, [&](const ProfileSums& s) {
+    const Derived d = estimate_profiles(s, ctx).der;
+    return std::vector<double>{d.phi, d.vx, d.T, d.Zc, d.chi};
+  });
+  for (auto* v : {&r.drift.slope, &r.drift.error})
+    for (double& x : *v) x *= 1000.0;
+  return r;
 }
 
 bool ProfileObserver::converged() const {

@@ -36,7 +36,8 @@ struct ProfileReport {
   // Exact rates over the window from the engine's energy tallies, per unit base area.
   double exact_sliding = 0, exact_normal = 0, exact_tangential = 0, exact_gravity = 0;
   // The depth averages' drift over the window (per 1000 time units) and its error: phi, vx,
-  // T, Zc, chi in that order (chunk_trend over the window's blocks).
+  // T, Zc, chi in that order (chunk_trend over the window's blocks; report() only, not the
+  // convergence test's reports).
   ChunkTrend drift;
 };
 
@@ -63,6 +64,7 @@ class ProfileObserver : public Observer {
 
  private:
   ProfileReport report_from(std::size_t from_chunk, const RegimeVerdict& v, bool steady) const;
+  EstimatorContext estimator_context() const;
   ProfileOptions opt_;
   const TimeSeriesObserver* series_;
   BlockAccumulator acc_;

@@ -49,6 +49,27 @@ Profiles profiles_of(const SnapFixture& f, const DepthBins& b, bool contacts = f
   return estimate_profiles(sums_of({x}), context(f, b)).prof;
 }
 
+// One grain in one depth bin, sampled with the sampler's defaults but no histograms: the
+// smallest set-up for time averages and block statistics of a known velocity series.
+struct OneGrainOneBin {
+  SnapFixture f;
+  std::size_t a;
+  SamplerOptions so;
+  OneGrainOneBin() {
+    f.box = Box{4.0, 4.0};
+    a = f.add(1, 1, 0.5, 0.5);
+    so.bins = DepthBins::make(1.0, 0.0);
+    so.n_hist = 0;
+  }
+  // A sample with the grain moving at (vx, 0, 0).
+  ProfileSample sample(double vx) {
+    f.g.v[a] = Vec3(vx, 0, 0);
+    ProfileSample x;
+    sample_profiles(f.snap(), so, x);
+    return x;
+  }
+};
+
 // Layers of grains with centres at the bin centres z_k = (k + 0.5) w.
 SnapFixture sheared_layers(int layers, int per_side, double w, double shear) {
   SnapFixture f;
@@ -117,18 +138,9 @@ TEST(Profiles, VelocityIsMassWeightedAndTemperatureUsesTheSameWeights) {
 
 TEST(Profiles, TemperatureAveragesOverSamplesAsEquationOne) {
   // Two samples of one grain at v = 1 and v = 3: ⟨v⟩ = 2, ⟨v²⟩ - ⟨v⟩² = 1, T = 1/3.
-  SnapFixture f;
-  f.box = Box{4.0, 4.0};
-  const auto a = f.add(1, 1, 0.5, 0.5);
-  SamplerOptions so;
-  so.bins = DepthBins::make(1.0, 0.0);
-  so.n_hist = 0;
-  std::vector<ProfileSample> xs(2);
-  f.g.v[a] = Vec3(1, 0, 0);
-  sample_profiles(f.snap(), so, xs[0]);
-  f.g.v[a] = Vec3(3, 0, 0);
-  sample_profiles(f.snap(), so, xs[1]);
-  const Profiles p = estimate_profiles(sums_of(xs), context(f, so.bins)).prof;
+  OneGrainOneBin g;
+  const std::vector<ProfileSample> xs = {g.sample(1.0), g.sample(3.0)};
+  const Profiles p = estimate_profiles(sums_of(xs), context(g.f, g.so.bins)).prof;
   EXPECT_NEAR(p.vx[0], 2.0, 1e-15);
   EXPECT_NEAR(p.T[0], 1.0 / 3.0, 1e-15);
   EXPECT_NEAR(p.n_grains[0], 1.0, 1e-15);
@@ -187,22 +199,12 @@ TEST(Profiles, ContactPointsBelowTheBinsCountInTheLowestBin) {
 TEST(BlockErrors, JackknifeOfAMeanIsTheStandardErrorOfBlockMeans) {
   // One grain, one bin; block b holds samples with v_x = u_b. The jackknife error of the
   // mass-weighted mean over equal blocks is sd(u) / sqrt(M) (sample sd, M - 1).
-  SnapFixture f;
-  f.box = Box{4.0, 4.0};
-  const auto a = f.add(1, 1, 0.5, 0.5);
+  OneGrainOneBin g;
   BlockAccumulator acc(chan::count(0), 4);
-  SamplerOptions so;
-  so.bins = DepthBins::make(1.0, 0.0);
-  so.n_hist = 0;
   const std::vector<double> u = {1.0, 1.4, 0.7, 1.1, 1.3, 0.9, 1.2, 0.8};  // 8 blocks
-  ProfileSample x;
-  for (std::size_t b = 0; b < u.size(); ++b) {
-    f.g.v[a] = Vec3(u[b], 0, 0);
-    sample_profiles(f.snap(), so, x);
-    acc.add(x, double(b), f.energy);
-  }
+  for (std::size_t b = 0; b < u.size(); ++b) acc.add(g.sample(u[b]), double(b), g.f.energy);
   ASSERT_EQ(acc.chunks().size(), 8u);
-  const EstimatorContext c = context(f, so.bins);
+  const EstimatorContext c = context(g.f, g.so.bins);
   const Estimate e = jackknife(acc.chunks(), 0, [&](const ProfileSums& s) { return estimate_profiles(s, c).prof.vx; });
   double mean = 0, ss = 0;
   for (double v : u) mean += v / u.size();
@@ -210,8 +212,7 @@ TEST(BlockErrors, JackknifeOfAMeanIsTheStandardErrorOfBlockMeans) {
   EXPECT_NEAR(e.value[0], mean, 1e-15);
   EXPECT_NEAR(e.error[0], std::sqrt(ss / (u.size() - 1) / u.size()), 1e-14);
   // The ninth sample makes 2 × 4 chunks merge into 4 of length 2, then a new one.
-  sample_profiles(f.snap(), so, x);
-  acc.add(x, 8.0, f.energy);
+  acc.add(g.sample(u.back()), 8.0, g.f.energy);
   EXPECT_EQ(acc.chunks().size(), 5u);
   EXPECT_EQ(acc.chunks()[0].sums.samples, 2);
   EXPECT_EQ(acc.samples(), 9);
@@ -220,26 +221,15 @@ TEST(BlockErrors, JackknifeOfAMeanIsTheStandardErrorOfBlockMeans) {
 }
 
 TEST(BlockErrors, TrendAcrossBlocksFindsACreepAndNotAPlateau) {
-  // One grain, one bin; block b (of unit length, mid-time b + 0.5 after merging rules keep
-  // one sample per chunk) holds v_x = u_b. A line u = 1 + 0.01 t plus alternating noise of
-  // ±0.002 has slope 0.01 found within its error, and the error is the scatter's; a plateau
-  // with the same noise has a slope within two errors of zero.
-  SnapFixture f;
-  f.box = Box{4.0, 4.0};
-  const auto a = f.add(1, 1, 0.5, 0.5);
-  SamplerOptions so;
-  so.bins = DepthBins::make(1.0, 0.0);
-  so.n_hist = 0;
-  const EstimatorContext c = context(f, so.bins);
+  // One grain, one bin, one sample per block at t = b holding v_x = u_b. A line u = 1 + 0.01 t
+  // plus alternating noise of ±0.002 has slope 0.01 found within its error, and the error is
+  // the scatter's; a plateau with the same noise has a slope within two errors of zero.
+  OneGrainOneBin g;
+  const EstimatorContext c = context(g.f, g.so.bins);
   const auto vx = [&](const ProfileSums& s) { return estimate_profiles(s, c).prof.vx; };
   for (const double slope : {0.01, 0.0}) {
     BlockAccumulator acc(chan::count(0), 8);
-    ProfileSample x;
-    for (int b = 0; b < 8; ++b) {
-      f.g.v[a] = Vec3(1.0 + slope * b + (b % 2 ? 0.002 : -0.002), 0, 0);
-      sample_profiles(f.snap(), so, x);
-      acc.add(x, double(b), f.energy);
-    }
+    for (int b = 0; b < 8; ++b) acc.add(g.sample(1.0 + slope * b + (b % 2 ? 0.002 : -0.002)), double(b), g.f.energy);
     const ChunkTrend tr = chunk_trend(acc.chunks(), 0, vx);
     ASSERT_EQ(tr.slope.size(), 1u);
     EXPECT_GT(tr.error[0], 0.0);
@@ -248,11 +238,7 @@ TEST(BlockErrors, TrendAcrossBlocksFindsACreepAndNotAPlateau) {
   }
   // Fewer than three blocks: no trend.
   BlockAccumulator two(chan::count(0), 8);
-  ProfileSample x;
-  for (int b = 0; b < 2; ++b) {
-    sample_profiles(f.snap(), so, x);
-    two.add(x, double(b), f.energy);
-  }
+  for (int b = 0; b < 2; ++b) two.add(g.sample(1.0), double(b), g.f.energy);
   EXPECT_TRUE(std::isnan(chunk_trend(two.chunks(), 0, vx).slope[0]));
 }
 

@@ -1,5 +1,9 @@
-// (-Wmaybe-uninitialized is off for this file in CMakeLists.txt: GCC 12's false positive inside
-// avx512fintrin.h when Eigen's products are inlined here.)
+// GCC 12 at -O3 with AVX-512 (-march=native) inlines Eigen's dense products and LU into this
+// file and then warns, inside its own avx512fintrin.h, that a lane of a register "may be used
+// uninitialised" (hundreds of lines): a known false positive of the intrinsics' undefined
+// starting values, not of this code. Off for this file only, before any header.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include "studies/sweep/theta_stop_fit.hpp"
 
 #include <algorithm>
