@@ -13,7 +13,7 @@ DEST=$REPO/docs/reproduction/converged
 declare -A FILE=(
   [fig02-phase-diagram]=fig02_phase_diagram.toml [fig03-07a-theta]=fig03-07a_theta.toml
   [fig03-07b-height]=fig03-07b_height.toml [fig03-07c-stiffness]=fig03-07c_stiffness.toml
-  [fig08-10-mu]=fig08-10_mu.toml [fig08-10-mu-k0-10]=fig08-10_mu_k0-10.toml [validation]=validation.toml
+  [fig08-09-mu]=fig08-09_mu.toml [fig08-10-mu]=fig08-10_mu.toml [fig08-10-mu-k0-10]=fig08-10_mu_k0-10.toml [validation]=validation.toml
 )
 for dir in "${!FILE[@]}"; do
   [ -d "$ROOT/$dir" ] || continue
@@ -30,7 +30,7 @@ done
 # every point; a collected one only the finished points, and verdicts from a few points mislead).
 # (--collect rewrites table.csv with the finished points only, so ask the lanes' logs instead.)
 done_sweep() { grep -q "end ${FILE[$1]}: exit code [01]$" "$ROOT"/logs/lane-*.log 2>/dev/null; }
-if done_sweep fig08-10-mu || done_sweep fig03-07c-stiffness || done_sweep fig02-phase-diagram; then
+if done_sweep fig08-09-mu || done_sweep fig08-10-mu || done_sweep fig03-07c-stiffness || done_sweep fig02-phase-diagram; then
   python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
 fi
 if done_sweep validation; then

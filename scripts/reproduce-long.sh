@@ -26,14 +26,13 @@ mkdir -p "$ROOT/bin" "$ROOT/logs"
 # Each entry: sweep file, folder, and optionally the sweep's --jobs (default 1). Lane A runs at
 # autogroup nice 5, lane B at 8 (`nice` alone does not reach across sessions where the kernel
 # groups processes by session, as on the development machine): when the machine is busy, the
-# validation and Fig. 2 come first. A sweep's later entries may reuse an earlier entry's folder (Fig. 10
-# reuses the Figs. 8-9 chain) only in the same lane.
-# lane A: the validation of the stopping rule, then the μ figures (H = 20: 2,530 flowing grains,
-# ~0.44 CPU s per τ at k0/100)
+# μ figures and Fig. 2 come first. Two entries may share a folder only in the same lane.
+# lane A: the μ figures (H = 20: 2,530 flowing grains, ~0.44 CPU s per τ at k0/100), then the
+# validation of the stopping rule (published from an earlier session: docs/reproduction/converged/)
 LANE_A=(
+  "fig08-09_mu.toml fig08-09-mu 2"      # Figs. 8-9: nine fresh starts at 27.5° (2 jobs)
+  "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
   "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
-  "fig08-09_mu.toml fig08-10-mu 2"      # Figs. 8-9: one chain of 9 at 27.5°, forking at 0.5 (2 jobs)
-  "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: adds the 24° and 26° chains (reuses 27.5°)
 )
 # lane B: Fig. 2 (decided runs only: no measuring stage), then the profile figures, then k0/10
 LANE_B=(

@@ -10,9 +10,9 @@ using namespace chute::sweep_test;
 namespace {
 
 // Figs. 8-9 in miniature: the tiny chute, a μ chain of three from 0.5 outward, adaptive stopping
-// with test-sized windows (as fig08-09_mu.toml, at a few time units).
+// with test-sized windows (the chains of fig08-10_mu.toml, at a few time units).
 std::string tiny_mu_sweep(const fs::path& dir) {
-  return std::string(R"(name = "fig08-10-mu"
+  return std::string(R"(name = "fig08-09-mu"
 base = "tiny.toml"
 figure = "mu_effect"
 )") + kTinyFidelity + "[set]\n\"base.cache_dir\" = \"" + (dir / "cache").string() + R"("
@@ -44,7 +44,7 @@ TEST(Reproduce, TinyFigureEndToEnd) {
   EXPECT_FALSE(fs::exists(t.dir / "out"));  // a dry run writes nothing
 
   ASSERT_EQ(sh(cmd + " -J 1", &log), 0) << log;
-  const fs::path table = t.dir / "out" / "fig08-10-mu" / "table.csv";
+  const fs::path table = t.dir / "out" / "fig08-09-mu" / "table.csv";
   ASSERT_TRUE(fs::exists(table)) << log;
   const std::string md = read(t.dir / "out" / "reproduction.md");
   EXPECT_NE(md.find("## Figs. 8–9"), std::string::npos) << md;
@@ -56,9 +56,9 @@ TEST(Reproduce, TinyFigureEndToEnd) {
     EXPECT_NE(md.find("| 9b | χ decreases monotonically with μ |"), std::string::npos) << md;
   }
   // Resumable: a rerun finds every run finished.
-  const auto stamp = fs::last_write_time(t.dir / "out" / "fig08-10-mu" / "theta27.5_mu0.5" / "summary.json");
+  const auto stamp = fs::last_write_time(t.dir / "out" / "fig08-09-mu" / "theta27.5_mu0.5" / "summary.json");
   ASSERT_EQ(sh(cmd, &log), 0) << log;
-  EXPECT_EQ(fs::last_write_time(t.dir / "out" / "fig08-10-mu" / "theta27.5_mu0.5" / "summary.json"), stamp);
+  EXPECT_EQ(fs::last_write_time(t.dir / "out" / "fig08-09-mu" / "theta27.5_mu0.5" / "summary.json"), stamp);
   // Bad input: named, exit code 2, nothing run.
   EXPECT_EQ(sh(chutelab() + " reproduce --sweeps " + sweeps.string() + " --figures 11 --out " + (t.dir / "bad").string(), &log), 2);
   EXPECT_NE(log.find("--figures: value \"11\" is not a figure"), std::string::npos) << log;

@@ -34,7 +34,7 @@ const std::vector<FigureJob>& paper_figures() {
       {"3-7b", "Figs. 3–7 (b): the effect of flow height (θ = 24°, H = 15 … 50 d)", "fig03-07b_height.toml", "fig03-07b-height"},
       {"3-7c", "Figs. 3–7 (c): the effect of grain stiffness (H = 20 d, θ = 24°)", "fig03-07c_stiffness.toml",
        "fig03-07c-stiffness"},
-      {"8-9", "Figs. 8–9: the effect of grain friction (H = 20 d, θ = 27.5°)", "fig08-09_mu.toml", "fig08-10-mu"},
+      {"8-9", "Figs. 8–9: the effect of grain friction (H = 20 d, θ = 27.5°)", "fig08-09_mu.toml", "fig08-09-mu"},
       {"10", "Fig. 10: ζ = ⟨χ⟩⟨Z_c⟩ against μ at θ = 27.5°, 24°, 26°", "fig08-10_mu.toml", "fig08-10-mu"},
       {"8-10k10", "Figs. 8–10 at θ = 27.5° at k0/10 (where the μ-paradox minimum moves)", "fig08-10_mu_k0-10.toml",
        "fig08-10-mu-k0-10"},
