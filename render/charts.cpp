@@ -318,6 +318,7 @@ std::string wrap_title(const std::string& title, int width_px, int font_px) {
 }
 
 RgbImage render_figure(const Figure& fig, std::vector<int>* legend_covers) {
+  const RenderSection section;  // first: the window and the charts go before it ends
   Figure f = fig;
   const int fs0 = f.font_px > 0 ? f.font_px : std::max(10, f.height / 60);
   f.title = wrap_title(f.title, f.width, fs0 + 4);

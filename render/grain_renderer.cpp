@@ -518,9 +518,23 @@ struct GrainRenderer::Impl {
   }
 };
 
-GrainRenderer::GrainRenderer(const RenderOptions& opt) : impl_(std::make_unique<Impl>(opt)) {}
-GrainRenderer::~GrainRenderer() = default;
-RgbImage GrainRenderer::render(vtkUnstructuredGrid* g) { return impl_->render(g); }
+// The window is made, drawn with and released inside RenderSections (render/offscreen_gl.hpp).
+GrainRenderer::GrainRenderer(const RenderOptions& opt) {
+  const RenderSection section;
+  impl_ = std::make_unique<Impl>(opt);
+}
+GrainRenderer::~GrainRenderer() {
+  try {
+    const RenderSection section;
+    impl_.reset();
+  } catch (const RenderError&) {  // (the context worked when the window was made)
+    impl_.reset();
+  }
+}
+RgbImage GrainRenderer::render(vtkUnstructuredGrid* g) {
+  const RenderSection section;
+  return impl_->render(g);
+}
 void GrainRenderer::reset_camera() { impl_->camera_set = false; }
 void GrainRenderer::set_velocity_max(double v) { impl_->opt.velocity_max = v; }
 const RenderStats& GrainRenderer::stats() const { return impl_->stats; }
@@ -531,6 +545,7 @@ std::array<double, 4> GrainRenderer::grains_box() const { return impl_->grains_p
 std::array<double, 4> GrainRenderer::arrows_box() const { return impl_->arrows_px; }
 
 std::array<double, 2> GrainRenderer::project(const double world[3]) const {
+  const RenderSection section;
   vtkNew<vtkCoordinate> c;
   c->SetCoordinateSystemToWorld();
   c->SetValue(world[0], world[1], world[2]);

@@ -70,19 +70,28 @@ struct EglContext {
       return;
     }
     if (!make_current()) error = "cannot make the EGL context current";
+    else unbind();  // bound by each RenderSection, on whichever thread draws
   }
   ~EglContext() {
-    // Left alive until exit: VTK objects may release graphics resources from static destructors.
+    // Left alive until exit: VTK objects may release graphics resources from static destructors
+    // (on the main thread, outside any section: on_make_current binds the context for them).
   }
   bool make_current() const {
     return eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE;
   }
+  void unbind() const { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 };
 
 EglContext& egl() {
   static EglContext* c = new EglContext();  // never destroyed (see ~EglContext)
   return *c;
 }
+
+std::recursive_mutex& render_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+thread_local int section_depth = 0;  // RenderSections this thread holds
 
 void on_make_current(vtkObject*, unsigned long, void*, void*) { egl().make_current(); }
 void on_is_current(vtkObject*, unsigned long, void*, void* call) {
@@ -91,6 +100,18 @@ void on_is_current(vtkObject*, unsigned long, void*, void* call) {
 void on_yes(vtkObject*, unsigned long, void*, void* call) { *static_cast<int*>(call) = 1; }
 
 }  // namespace
+
+RenderSection::RenderSection() : lock_(render_mutex()) {
+  EglContext& c = egl();
+  if (!c.error.empty()) throw RenderError("off-screen rendering unavailable: " + c.error);
+  if (section_depth == 0 && !c.make_current())
+    throw RenderError("off-screen rendering: cannot make the EGL context current");
+  ++section_depth;
+}
+
+RenderSection::~RenderSection() {
+  if (--section_depth == 0) egl().unbind();
+}
 
 vtkSmartPointer<vtkGenericOpenGLRenderWindow> make_offscreen_window(int width, int height) {
   EglContext& c = egl();
@@ -119,9 +140,7 @@ vtkSmartPointer<vtkGenericOpenGLRenderWindow> make_offscreen_window(int width, i
 }
 
 std::string offscreen_renderer_name() {
-  EglContext& c = egl();
-  if (!c.error.empty()) throw RenderError("off-screen rendering unavailable: " + c.error);
-  c.make_current();
+  const RenderSection section;
   auto get_string = reinterpret_cast<const unsigned char* (*)(unsigned)>(eglGetProcAddress("glGetString"));
   const unsigned kRenderer = 0x1F01;  // GL_RENDERER
   const unsigned char* s = get_string ? get_string(kRenderer) : nullptr;

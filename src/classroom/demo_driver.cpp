@@ -67,7 +67,10 @@ DemoPoint point_from_summary(double mu, const nlohmann::json& run) {
   p.zeta = measured(s, "zeta");
   p.phi = measured(s, "phi");
   p.has_phi = std::isfinite(p.phi.v);
-  if (s.contains("averages_drift")) {
+  // The drift the notes quote is the relative change between the halves of the window: the
+  // sampler's averages_drift, or the regime check's. (The profile module's averages_drift is a
+  // slope per unit time, docs/measurements.md "Drift": not the same quantity.)
+  if (own && s.contains("averages_drift")) {
     p.drift_vx = get(s["averages_drift"], "vx", 0.0);
     p.drift_T = get(s["averages_drift"], "T", 0.0);
   } else if (run.contains("regime_detail")) {

@@ -115,6 +115,22 @@ TEST(DemoJudge, NonMonotonicOnlyBeyondTheErrorBars) {
   EXPECT_FALSE(t.rises);
 }
 
+// The notes quote the relative change of ⟨V_x⟩ between the halves of the window: from the
+// regime check in a run's summary, whose `averages_drift` is the profile module's slope per unit
+// time (another quantity); from the sampler's own averages_drift in a demo-probe folder.
+TEST(DemoDriver, DriftIsTheChangeBetweenTheHalvesNotTheSlope) {
+  nlohmann::json run = {{"averages", {{"vx", 3.0}, {"T", 0.1}}},
+                        {"averages_err", {{"vx", 0.01}, {"T", 0.001}}},
+                        {"averages_drift", {{"vx", 0.51}, {"T", -0.2}}},
+                        {"regime_detail", {{"drift_vx", 0.004}}},
+                        {"demo_sampler", {{"averages_drift", {{"vx", 0.03}, {"T", 0.02}}}}}};
+  EXPECT_DOUBLE_EQ(point_from_summary(0.5, run).drift_vx, 0.004);
+  run.erase("averages");  // a probe folder: the sampler's averages and its own drift
+  run["demo_sampler"]["averages"] = {{"vx", 3.0}, {"T", 0.1}};
+  EXPECT_DOUBLE_EQ(point_from_summary(0.5, run).drift_vx, 0.03);
+  EXPECT_DOUBLE_EQ(point_from_summary(0.5, run).drift_T, 0.02);
+}
+
 TEST(DemoDriver, TinyDemoEndToEnd) {
   const fs::path d = fs::temp_directory_path() / ("chutelab-demo-" + std::to_string(::getpid()));
   fs::remove_all(d);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "image.hpp"
 #include "run_plots.hpp"
@@ -120,6 +122,40 @@ TEST(RenderPlots, ProfilePlotOfARunFolderShowsTheBagnoldFit) {
   EXPECT_LT(pixels_near(read_png((f.dir / "plots/timeseries.png").string()),
                         Rgb{std::uint8_t(shade), std::uint8_t(shade), std::uint8_t(shade)}, 3),
             window_px / 20);
+}
+
+// Pictures drawn on a worker thread, then on this thread, then on two threads at once (a demo's
+// panels plot their run folders on its workers, the demo its figure on the main thread): each
+// thread draws in its own context, so none fails and all give the same image.
+TEST(RenderPlots, AnyThreadDrawsAndTheImagesAgree) {
+  RunFolder f("threads");
+  f.profiles(20, 0.08);
+  f.timeseries();
+  f.summary(20, 0.08, 0.5);
+  auto draw = [&](const std::string& sub) {
+    try {
+      return plot_run(f.dir.string(), (f.dir / sub).string()).size();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << sub << ": " << e.what();
+      return std::size_t(0);
+    }
+  };
+  std::size_t n_worker = 0, n_a = 0, n_b = 0;
+  std::thread([&] { n_worker = draw("worker"); }).join();
+  EXPECT_EQ(n_worker, 2u);
+  EXPECT_EQ(draw("main"), 2u);
+  std::thread a([&] { n_a = draw("a"); }), b([&] { n_b = draw("b"); });
+  a.join();
+  b.join();
+  EXPECT_EQ(n_a, 2u);
+  EXPECT_EQ(n_b, 2u);
+  auto bytes = [&](const std::string& sub) {
+    std::ifstream in(f.dir / sub / "profiles.png", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string ref = bytes("main");
+  EXPECT_FALSE(ref.empty());
+  for (const char* sub : {"worker", "a", "b"}) EXPECT_EQ(bytes(sub), ref) << sub;
 }
 
 TEST(RenderPlots, MissingFilesAndColumnsAreNotFatal) {
