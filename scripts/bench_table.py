@@ -58,6 +58,26 @@ def main(path):
         k = " / ".join(f"{ke[c]['max_rel_diff']:.1e}" if c in ke else "-"
                        for c in ("chutelab_vs_lammps", "liggghts_vs_lammps"))
         print(f"| {wname} | {s} | {e} | {g} | {k} |")
+    per_repeat(d)
+
+
+def per_repeat(d):
+    """Each repeat's speed-ups beside the core hand-over time measured just before it (bench.json
+    core_handover): on a VM the 2-thread figures move with it."""
+    ho = d.get("core_handover", {}).get("per_repeat", [])
+    keys = [("chutelab_speedup_1_to_2", "ChuteLab 1 → 2"), ("lammps_speedup_1_to_2", "LAMMPS 1 → 2")]
+    cols = [(w, k, label) for w in d["workloads"] for k, label in keys
+            if d["workloads"][w].get("summary", {}).get(k, {}).get("per_repeat")]
+    if not ho or not cols:
+        return
+    print("\n| repeat | core hand-over (ns) | " + " | ".join(f"{w}: {label}" for w, k, label in cols) + " |")
+    print("|---|---|" + "---|" * len(cols))
+    for r in range(len(ho)):
+        cells = []
+        for w, k, _ in cols:
+            v = d["workloads"][w]["summary"][k]["per_repeat"]
+            cells.append(f"{v[r]:.2f}×" if r < len(v) else "-")
+        print(f"| {r + 1} | {'-' if ho[r] is None else f'{ho[r]:.0f}'} | " + " | ".join(cells) + " |")
 
 
 def machine(d):

@@ -18,6 +18,7 @@
 
 #include "bench/bench_run.hpp"
 #include "bench/bench_peers.hpp"
+#include "bench/core_handover.hpp"
 #include "bench/bench_worker.hpp"
 #include "bench/bench_workloads.hpp"
 #include "io/output_file.hpp"
@@ -103,8 +104,11 @@ using Key = std::tuple<std::string, std::string, int>;  // workload, code, threa
 struct Spread {
   double median = 0, min = 0, max = 0;
   int n = 0;
+  std::vector<double> values;  // per repeat, in repeat order
   double rel() const { return median > 0 ? (max - min) / median : 0.0; }
-  json to_json() const { return {{"median", median}, {"min", min}, {"max", max}, {"spread", rel()}, {"repeats", n}}; }
+  json to_json() const {
+    return {{"median", median}, {"min", min}, {"max", max}, {"spread", rel()}, {"repeats", n}, {"per_repeat", values}};
+  }
   std::string text() const {
     if (n == 0) return "-";
     char b[64];
@@ -120,6 +124,7 @@ Spread spread_of(const std::vector<double>& v) {
   s.min = *std::min_element(v.begin(), v.end());
   s.max = *std::max_element(v.begin(), v.end());
   s.n = static_cast<int>(v.size());
+  s.values = v;
   return s;
 }
 
@@ -130,7 +135,9 @@ struct BenchStudy {
   bool select_codes();       // false: an unknown code
   bool prepare_workloads();  // false: none selected
   void calibrate();          // the steps of every run, from a short pilot run of each
-  void time_runs();          // repeat { workload { threads { codes, rotated } } }
+  void time_runs();          // repeat { hand-over probe, workload { threads { codes, rotated } } }
+  std::vector<CoreHandover> handovers;  // one per repeat, measured just before its runs
+  json handover_json() const;
   TimedRun timed_run(const BenchWorkload& w, const std::string& c, int t, std::int64_t nsteps, const std::string& tag);
   double rate(const TimedRun& r) const { return r.ok ? double(r.grains) * double(r.steps) / r.wall_s : 0.0; }
   json workload_results(const BenchWorkload& w);  // and its rows of the table
@@ -251,7 +258,15 @@ void BenchStudy::calibrate() {
 }
 
 void BenchStudy::time_runs() {
-  for (int rep = 0; rep < repeats; ++rep)
+  for (int rep = 0; rep < repeats; ++rep) {
+    handovers.push_back(measure_core_handover());
+    const CoreHandover& h = handovers.back();
+    if (h.cpu_a >= 0) {
+      char line[200];
+      std::snprintf(line, sizeof line, "  [%d/%d] core hand-over (CPUs %d, %d): %.0f ns [%.0f-%.0f]%s", rep + 1, repeats,
+                    h.cpu_a, h.cpu_b, h.ns, h.min_ns, h.max_ns, h.timed_out ? " (a round timed out: busy machine)" : "");
+      log(line);
+    }
     for (const auto& w : ws)
       for (int t : a.threads) {
         std::vector<std::string> order = codes;
@@ -282,6 +297,22 @@ void BenchStudy::time_runs() {
           runs[{w.name, c, t}].push_back(r);
         }
       }
+  }
+}
+
+json BenchStudy::handover_json() const {
+  json per = json::array(), lo = json::array(), hi = json::array();
+  int timed_out = 0, a_cpu = -1, b_cpu = -1;
+  for (const auto& h : handovers) {
+    per.push_back(std::isfinite(h.ns) ? json(h.ns) : json(nullptr));
+    lo.push_back(std::isfinite(h.min_ns) ? json(h.min_ns) : json(nullptr));
+    hi.push_back(std::isfinite(h.max_ns) ? json(h.max_ns) : json(nullptr));
+    timed_out += h.timed_out;
+    a_cpu = h.cpu_a;
+    b_cpu = h.cpu_b;
+  }
+  return {{"unit", "ns per one-way hand-over of a cache line between two threads (median of 5 rounds)"},
+          {"cpus", {a_cpu, b_cpu}}, {"per_repeat", per}, {"min", lo}, {"max", hi}, {"rounds_timed_out", timed_out}};
 }
 
 // Per workload: ChuteLab against LAMMPS on one core, each code's speed-up from 1 to the most
@@ -487,6 +518,7 @@ int BenchStudy::run() {
   for (auto& [c, p] : peers) out["versions"][c] = p.version;
   out["skipped"] = skipped;
   out["load_average"] = {{"start", load_start}, {"end", load_average()}};
+  out["core_handover"] = handover_json();
   out["note"] = "particle-steps count every grain, frozen base included (as LAMMPS counts atoms); "
                 "medians over repeats; ratio_to_lammps compares the same number of threads/processes";
   out["settings"] = {{"omp_wait_policy", a.omp_wait_policy}, {"mpi_args", a.mpi_args},
