@@ -18,6 +18,11 @@ set(CHUTELAB_ISA "" CACHE STRING "Build for this -march only: the AVX-512 twin o
 option(CHUTELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CHUTELAB_TESTS "Build the GoogleTest suite" ON)
 option(CHUTELAB_MPI "Distribute sweeps with MPI when Open MPI is found" ON)
+# Unity builds of the program's libraries (not of the tests): each layer compiles in batches of
+# 8 files that parse their shared headers once; a fresh build of the program takes about a third
+# of the CPU time (docs/demo.md, "Building for the demo"). OFF suits editing one file at a time
+# (a batch recompiles as a whole).
+option(CHUTELAB_UNITY "Unity builds of the program's libraries" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # sqrt without the errno branch (nothing reads errno), so the contact loop can vectorise.
@@ -64,6 +69,11 @@ endif()
 # the folders of the layers it links, nothing else. An #include that points up names a folder
 # that is not on the path, and the build fails there.
 #   chutelab_layer(NAME FOLDER [DEPS...]): library chutelab_NAME from src/FOLDER/*.cpp.
+function(chutelab_unity target)
+  if(CHUTELAB_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
 function(chutelab_layer name folder)
   set(root ${CMAKE_BINARY_DIR}/layers/${name})
   file(MAKE_DIRECTORY ${root})
@@ -72,6 +82,7 @@ function(chutelab_layer name folder)
   list(REMOVE_ITEM sources ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
   if(sources)
     add_library(chutelab_${name} STATIC ${sources})
+    chutelab_unity(chutelab_${name})
     target_include_directories(chutelab_${name} PUBLIC ${root})
     target_link_libraries(chutelab_${name} PUBLIC ${ARGN})
   else()
@@ -128,6 +139,7 @@ endif()
 # What a user looks at: VTK files, off-screen images, plots, movies (headers included by name).
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 add_library(chutelab_render STATIC ${RENDER_SOURCES})
+chutelab_unity(chutelab_render)
 target_include_directories(chutelab_render PUBLIC render)
 target_link_libraries(chutelab_render PUBLIC chutelab_io ${VTK_LIBRARIES} OpenGL::EGL)
 vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
@@ -136,6 +148,12 @@ vtk_module_autoinit(TARGETS chutelab_render MODULES ${VTK_LIBRARIES})
 # it; the commands on top, main.cpp alone in the executable.
 chutelab_layer(run run chutelab_chute chutelab_io chutelab_render)
 chutelab_layer(studies studies chutelab_run)
+# Compiled alone: theta_stop_fit.cpp's pragma against GCC 12's false -Wmaybe-uninitialized in
+# its own intrinsics (Eigen's LM inlined) covers only its own translation unit; lesson_server.cpp
+# keeps per-client types in an anonymous namespace inside LessonServer::Impl, which GCC flags
+# (-Wsubobject-linkage) once the file is included into a unity batch.
+set_source_files_properties(src/studies/sweep/theta_stop_fit.cpp src/classroom/lesson_server.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(MPI_C_FOUND)
   target_link_libraries(chutelab_studies PUBLIC MPI::MPI_C)
   target_compile_definitions(chutelab_studies PUBLIC CHUTELAB_HAVE_MPI=1)

@@ -200,19 +200,19 @@ void fill_chart(vtkChartXY* chart, const Panel& p, int fs) {
 }
 
 // ---- legends where no data is ----
-struct Box {
+struct LegendRect {
   double x0, y0, x1, y1;  // scene pixels
 };
 
 // The legend's box as drawn at the last render (VTK 9.1 returns it in scene pixels).
-Box legend_box(vtkChartXY* chart, vtkContext2D* painter) {
+LegendRect legend_box(vtkChartXY* chart, vtkContext2D* painter) {
   vtkChartLegend* l = chart->GetLegend();
   const vtkRectf r = l->GetBoundingRect(painter);
   return {r.GetX(), r.GetY(), r.GetX() + r.GetWidth(), r.GetY() + r.GetHeight()};
 }
 
 // Points of the panel whose markers (or line vertices) touch the box.
-int points_under(vtkChartXY* chart, const Panel& p, const Box& b, int fs) {
+int points_under(vtkChartXY* chart, const Panel& p, const LegendRect& b, int fs) {
   vtkAxis* xa = chart->GetAxis(vtkAxis::BOTTOM);
   vtkAxis* ya = chart->GetAxis(vtkAxis::LEFT);
   const float* xp1 = xa->GetPoint1();
@@ -249,7 +249,7 @@ std::vector<int> place_legends(vtkRenderWindow* win, vtkContextScene* scene, con
   std::vector<bool> settled(charts.size(), true);
   // The legend's box is read right after a render only: VTK measures its text with the
   // painter, which works inside a render (afterwards it answers from what it measured then).
-  std::vector<Box> box(charts.size(), Box{0, 0, 0, 0});
+  std::vector<LegendRect> box(charts.size(), LegendRect{0, 0, 0, 0});
   auto measure = [&](std::size_t k) {
     box[k] = legend_box(charts[k], scene->GetLastPainter());
     covered[k] = points_under(charts[k], f.panels[k], box[k], fs);

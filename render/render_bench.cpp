@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using clk = std::chrono::steady_clock;
-double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
+double elapsed_s(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
 // CPU seconds of the whole process (all threads, llvmpipe's included): on a busy machine the
 // wall time says little, the CPU time per frame still does.
 double cpu_now() {
@@ -122,13 +122,13 @@ Timing time_render(vtkUnstructuredGrid* grid, RenderOptions ro, int frames, cons
   GrainRenderer r(ro);
   auto t0 = clk::now();
   RgbImage img = r.render(grid);
-  t.first = since(t0);
+  t.first = elapsed_s(t0);
   if (!keep.empty()) write_png(img, keep);
   const double c0 = cpu_now();
   for (int k = 0; k < frames; ++k) {
     t0 = clk::now();
     img = r.render(grid);
-    const double s = since(t0);
+    const double s = elapsed_s(t0);
     t.mean += s / frames;
     t.min = std::min(t.min, s);
     t.cull += r.stats().cull_s / frames;
@@ -156,14 +156,14 @@ int run_render_bench(const RenderBenchOptions& o) {
   try {
     const auto tb = clk::now();
     BenchState s = make_state(o.grains);
-    const double build_s = since(tb);
+    const double build_s = elapsed_s(tb);
     const Snapshot snap = s.snapshot();
     auto t0 = clk::now();
     auto grid = grains_dataset(snap, 50.0);
-    const double grains_ds = since(t0);
+    const double grains_ds = elapsed_s(t0);
     t0 = clk::now();
     auto net = contacts_dataset(snap, 50.0);
-    const double contacts_ds = since(t0);
+    const double contacts_ds = elapsed_s(t0);
 
     nlohmann::json out;
     const char* lp = std::getenv("LP_NUM_THREADS");
@@ -202,10 +202,10 @@ int run_render_bench(const RenderBenchOptions& o) {
       for (int k = 0; k < reps; ++k) {
         t0 = clk::now();
         write_vtu((dir / "g.vtu").string(), grains_dataset(snap, 50.0), c);
-        tg += since(t0) / reps;
+        tg += elapsed_s(t0) / reps;
         t0 = clk::now();
         write_vtp((dir / "c.vtp").string(), contacts_dataset(snap, 50.0), c);
-        tc += since(t0) / reps;
+        tc += elapsed_s(t0) / reps;
       }
       out["vtk_write"][name] = {{"grains_vtu_s", tg}, {"contacts_vtp_s", tc},
                                 {"grains_vtu_MB", double(fs::file_size(dir / "g.vtu")) / 1e6},

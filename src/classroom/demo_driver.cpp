@@ -108,8 +108,8 @@ DemoPoint point_from_summary(double mu, const nlohmann::json& run) {
   return p;
 }
 
-Trend trend(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q) {
-  Trend t;
+DemoTrend trend(const std::vector<DemoPoint>& pts, Measured DemoPoint::*q) {
+  DemoTrend t;
   if (pts.empty()) return t;
   for (std::size_t i = 1; i < pts.size(); ++i)
     if ((pts[i].*q).v < (pts[t.i_min].*q).v) t.i_min = i;
@@ -169,7 +169,7 @@ std::string demo_headline(const std::vector<DemoPoint>& pts) {
   for (const auto& p : pts)
     if (p.rc == 0 && std::isfinite(p.vx.v)) ok.push_back(p);
   if (ok.size() < 2) return "Too few runs finished to compare";
-  const Trend tv = trend(ok, &DemoPoint::vx), tt = trend(ok, &DemoPoint::T);
+  const DemoTrend tv = trend(ok, &DemoPoint::vx), tt = trend(ok, &DemoPoint::T);
   const std::string beyond_v = " beyond μ ≈ " + mu_text(ok[tv.i_min].mu), beyond_t = " beyond μ ≈ " + mu_text(ok[tt.i_min].mu);
   if (tv.non_monotonic() && tt.non_monotonic())
     return "More grain friction, yet a faster and hotter flow" + beyond_v;
@@ -214,7 +214,7 @@ std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, 
   }
   // Speed and agitation.
   auto describe = [&](Measured DemoPoint::*q, const char* what, const char* sym, const char* slow, const char* fast) {
-    const Trend t = trend(ok, q);
+    const DemoTrend t = trend(ok, q);
     const DemoPoint& m = ok[t.i_min];
     const DemoPoint* top = nullptr;  // the highest value above the minimum's μ
     for (std::size_t i = t.i_min + 1; i < ok.size(); ++i)
@@ -239,8 +239,8 @@ std::string demo_summary_text(const DemoSpec& spec, const nlohmann::json& flow, 
     }
     return t;
   };
-  const Trend tv = describe(&DemoPoint::vx, "flow", "⟨V_x⟩", "slows down", "speeds up");
-  const Trend tt = describe(&DemoPoint::T, "agitation", "⟨T⟩", "falls", "rises");
+  const DemoTrend tv = describe(&DemoPoint::vx, "flow", "⟨V_x⟩", "slows down", "speeds up");
+  const DemoTrend tt = describe(&DemoPoint::T, "agitation", "⟨T⟩", "falls", "rises");
   // ζ: the competition of "more friction per slide" and "fewer slides".
   std::size_t iz = 0;
   for (std::size_t i = 1; i < ok.size(); ++i)
@@ -409,7 +409,7 @@ nlohmann::json demo_json(const std::string& file, const DemoSpec& spec, const st
                    {"wall_s", p.wall_s}, {"cpu_s", p.cpu_s}});
   }
   dj["runs"] = arr;
-  const Trend tv = trend(by_mu, &DemoPoint::vx), tt = trend(by_mu, &DemoPoint::T);
+  const DemoTrend tv = trend(by_mu, &DemoPoint::vx), tt = trend(by_mu, &DemoPoint::T);
   dj["verdict"] = {{"vx_non_monotonic", tv.non_monotonic()}, {"vx_rises_after_min", tv.rises},
                    {"vx_mu_min", by_mu.empty() ? 0.0 : by_mu[tv.i_min].mu}, {"vx_z_fall", tv.z_fall},
                    {"vx_z_rise", tv.z_rise}, {"T_non_monotonic", tt.non_monotonic()}, {"T_rises_after_min", tt.rises},

@@ -46,14 +46,14 @@ struct DemoPoint {
 DemoPoint point_from_summary(double mu, const nlohmann::json& summary);
 
 // Does the quantity fall then rise with μ, beyond the error bars (non-overlapping 1σ bars)?
-struct Trend {
+struct DemoTrend {
   std::size_t i_min = 0;     // index (in μ order) of the smallest value
   bool falls = false;        // some lower μ lies above the minimum, bars not overlapping
   bool rises = false;        // some higher μ lies above the minimum, bars not overlapping
   double z_fall = 0, z_rise = 0;  // the largest such differences in combined standard errors
   bool non_monotonic() const { return falls && rises; }
 };
-Trend trend(const std::vector<DemoPoint>& by_mu, Measured DemoPoint::*q);
+DemoTrend trend(const std::vector<DemoPoint>& by_mu, Measured DemoPoint::*q);
 
 // Numbers as the summary prints them (the test formats the runs' values the same way).
 std::string fmt_measured(const Measured& m);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "measure/regime.hpp"
+#include "measure/json_number.hpp"
 
 namespace chute {
 
@@ -16,7 +17,7 @@ void csv_row(std::ostream& o, const DemoSample& d) {
     << d.a.zeta << ',' << d.a.phi << ',' << d.a.H << ',' << d.ke << '\n';
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using json_out::num;  // (measure/json_number.hpp)
 }  // namespace
 
 DemoSampler::DemoSampler(DemoSamplerOptions o, LayerEstimator est)

@@ -1,11 +1,12 @@
 #include "classroom/lesson_record.hpp"
+#include "measure/json_number.hpp"
 
 #include <cmath>
 
 namespace chute {
 
 namespace {
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using json_out::num;  // (measure/json_number.hpp)
 bool same(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(a)); }
 }  // namespace
 

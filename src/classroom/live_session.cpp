@@ -8,6 +8,7 @@
 
 #include "chute/incline.hpp"
 #include "io/run_folder.hpp"
+#include "measure/json_number.hpp"
 
 namespace chute {
 
@@ -24,7 +25,7 @@ std::shared_ptr<const LiveFrame> LiveView::latest() const {
 namespace {
 using wall_clock = std::chrono::steady_clock;
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using json_out::num;  // (measure/json_number.hpp)
 
 nlohmann::json averages_json(const LayerAverages& a) {
   return {{"vx", num(a.vx)}, {"T", num(a.T)}, {"Zc", num(a.Zc)}, {"chi", num(a.chi)},

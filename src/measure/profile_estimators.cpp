@@ -10,8 +10,8 @@
 namespace chute {
 
 namespace {
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-double ratio(double a, double b) { return b > 0 ? a / b : kNaN; }
+const double kMissing = std::numeric_limits<double>::quiet_NaN();
+double ratio(double a, double b) { return b > 0 ? a / b : kMissing; }
 }  // namespace
 
 const std::vector<ProfileField>& profile_fields() {
@@ -84,8 +84,8 @@ ProfileResult estimate_profiles(const ProfileSums& s, const EstimatorContext& c)
   const int nb = s.nbins;
   r.nbins = nb;
   Profiles& P = r.prof;
-  for (const auto& f : profile_fields()) (P.*f.member).assign(nb, kNaN);
-  P.hist.assign(static_cast<std::size_t>(nb) * c.n_hist, kNaN);
+  for (const auto& f : profile_fields()) (P.*f.member).assign(nb, kMissing);
+  P.hist.assign(static_cast<std::size_t>(nb) * c.n_hist, kMissing);
   const DepthBins& b = c.bins;
   const double n = double(s.samples);
   const double vol = n * c.area * b.width;  // bin volume × samples
@@ -128,11 +128,11 @@ ProfileResult estimate_profiles(const ProfileSums& s, const EstimatorContext& c)
     P.p[k] = P.s_zz[k];
     P.p_mean[k] = (P.s_xx[k] + P.s_yy[k] + P.s_zz[k]) / 3.0;
     P.p_kinetic[k] = Kzz / vol;
-    P.mu_eff[k] = P.p[k] > 0 ? P.tau_xz[k] / P.p[k] : kNaN;
+    P.mu_eff[k] = P.p[k] > 0 ? P.tau_xz[k] / P.p[k] : kMissing;
   }
   P.gamma_dot = local_slope(P.z, P.vx, 0.5 * c.smooth);
   for (int k = 0; k < nb; ++k)
-    P.I[k] = P.p[k] > 0 ? P.gamma_dot[k] * c.d / std::sqrt(P.p[k] / c.rho) : kNaN;
+    P.I[k] = P.p[k] > 0 ? P.gamma_dot[k] * c.d / std::sqrt(P.p[k] / c.rho) : kMissing;
 
   // ---- derived numbers ----
   Derived& D = r.der;
@@ -166,9 +166,9 @@ ProfileResult estimate_profiles(const ProfileSums& s, const EstimatorContext& c)
     D.diss_tangential += P.diss_tangential[k] * b.width;
     if (std::isfinite(P.vx[k])) gp += P.phi_flow[k] * P.vx[k] * b.width;
   }
-  if (s.samples == 0) D.diss_sliding = D.diss_normal = D.diss_tangential = kNaN;
-  D.gravity_power = s.samples ? c.rho * std::sin(th) * gp : kNaN;
-  D.gravity_power_direct = s.samples ? s.globals[glob::GravityPower] / (n * c.area) : kNaN;
+  if (s.samples == 0) D.diss_sliding = D.diss_normal = D.diss_tangential = kMissing;
+  D.gravity_power = s.samples ? c.rho * std::sin(th) * gp : kMissing;
+  D.gravity_power_direct = s.samples ? s.globals[glob::GravityPower] / (n * c.area) : kMissing;
   D.residual = D.gravity_power - (D.diss_sliding + D.diss_normal + D.diss_tangential);
   D.residual_rel = D.residual / D.gravity_power;
   D.chi_all = ratio(s.globals.empty() ? 0.0 : s.globals[glob::Sliding],
@@ -196,10 +196,10 @@ ProfileResult estimate_profiles(const ProfileSums& s, const EstimatorContext& c)
       ++nl;
     }
   }
-  D.mu_eff = sp > 0 ? st / sp : kNaN;
-  D.I_bulk = ni ? si / ni : kNaN;
+  D.mu_eff = sp > 0 ? st / sp : kMissing;
+  D.I_bulk = ni ? si / ni : kMissing;
   const double den = nl * lxx - lx * lx;
-  D.chi_I_exponent = (nl >= 3 && den > 0) ? (nl * lxy - lx * ly) / den : kNaN;
+  D.chi_I_exponent = (nl >= 3 && den > 0) ? (nl * lxy - lx * ly) / den : kMissing;
   return r;
 }
 
@@ -215,11 +215,11 @@ ProfileResult unflatten(const std::vector<double>& v, const ProfileResult& shape
   ProfileResult r = shape;
   std::size_t q = 0;
   auto take = [&](std::vector<double>& dst) {
-    for (auto& x : dst) x = q < v.size() ? v[q++] : kNaN;
+    for (auto& x : dst) x = q < v.size() ? v[q++] : kMissing;
   };
   for (const auto& f : profile_fields()) take(r.prof.*f.member);
   take(r.prof.hist);
-  for (const auto& f : scalar_fields()) r.der.*f.member = q < v.size() ? v[q++] : kNaN;
+  for (const auto& f : scalar_fields()) r.der.*f.member = q < v.size() ? v[q++] : kMissing;
   return r;
 }
 

@@ -1,4 +1,5 @@
 #include "measure/profile_observer.hpp"
+#include "measure/json_number.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -116,7 +117,7 @@ void ProfileObserver::load(const Archive& a) {
 }
 
 namespace {
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using json_out::num;  // (measure/json_number.hpp)
 }  // namespace
 
 void add_profile_summary(const ProfileReport& r, const ProfileOptions& o, nlohmann::json& sum) {

@@ -95,7 +95,7 @@ TEST(DemoFile, RefusesBadInputNamingTheKey) {
 
 TEST(DemoJudge, NonMonotonicOnlyBeyondTheErrorBars) {
   // Falls to 0.5, rises to 1: both gaps (0.3 and 0.5) exceed the sum of the bars (0.1).
-  Trend t = trend({pt(0.3, 3.0, 0.05), pt(0.5, 2.7, 0.05), pt(1.0, 3.2, 0.05)}, &DemoPoint::vx);
+  DemoTrend t = trend({pt(0.3, 3.0, 0.05), pt(0.5, 2.7, 0.05), pt(1.0, 3.2, 0.05)}, &DemoPoint::vx);
   EXPECT_EQ(t.i_min, 1u);
   EXPECT_TRUE(t.falls);
   EXPECT_TRUE(t.rises);

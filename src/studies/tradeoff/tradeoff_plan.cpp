@@ -19,7 +19,7 @@ namespace {
 // Folder names and settings (labels): six digits, names stable for a study that is resumed.
 // Values set in the runs' scenes and in messages: the shortest exact form (number_text), so
 // that a run has the box and stiffness that tradeoff.csv reports.
-std::string num(double v) {
+std::string num_text(double v) {
   std::ostringstream o;
   o.precision(6);
   o << v;
@@ -63,8 +63,8 @@ const std::vector<std::string>& tradeoff_axis_names() {
 std::string stiffness_label(double k) {
   const double ratio = kPaperStiffness / k;
   const double r = std::round(ratio);
-  if (r >= 1 && std::abs(ratio - r) < 1e-9 * ratio) return r == 1 ? "k0" : "k0/" + num(r);
-  return num(k);
+  if (r >= 1 && std::abs(ratio - r) < 1e-9 * ratio) return r == 1 ? "k0" : "k0/" + num_text(r);
+  return num_text(k);
 }
 
 namespace {
@@ -79,14 +79,14 @@ void add_preparation_runs(TradeoffPlan& p, const TradeoffOptions& o, const Scene
       if (boxes[k].first == t.lx && boxes[k].second == t.ly) found = int(k);
     if (found < 0) {
       SweepPoint pp;
-      pp.name = "prepare_" + folder_text(num(t.lx)) + "x" + folder_text(num(t.ly));
+      pp.name = "prepare_" + folder_text(num_text(t.lx)) + "x" + folder_text(num_text(t.ly));
       pp.sets = {"box.lx=" + exact(t.lx), "box.ly=" + exact(t.ly),
                  "contact.k_n=" + exact(o.prepare_k_n > 0 ? o.prepare_k_n : sc.num("contact.k_n")),
                  "time.n_c=" + exact(o.prepare_n_c), "time.dt=0"};
       for (auto& kv : fidelity_field_overrides("relax_duration", o.prepare, stages)) pp.sets.push_back(kv);
       for (auto& kv : fidelity_field_overrides("measure_duration", 0.0, stages)) pp.sets.push_back(kv);
       pp.sets.push_back("name=\"" + p.name + "-" + pp.name + "\"");
-      pp.varied = {{"box", num(t.lx) + " x " + num(t.ly)}};
+      pp.varied = {{"box", num_text(t.lx) + " x " + num_text(t.ly)}};
       boxes.emplace_back(t.lx, t.ly);
       found = int(p.prepare.points.size());
       p.prepare.points.push_back(pp);
@@ -189,19 +189,19 @@ TradeoffPlan plan_tradeoff(const std::string& scene_path, const TradeoffOptions&
   });
   ladder("n_c", o.n_c, [&](TradeoffPoint& t, double n) {
     t.n_c = n;
-    t.name = "nc_" + folder_text(num(n));
-    t.setting = "n_c = " + num(n);
+    t.name = "nc_" + folder_text(num_text(n));
+    t.setting = "n_c = " + num_text(n);
   });
   ladder("box", o.box, [&](TradeoffPoint& t, double f) {
     t.lx = p.lx * std::sqrt(f);
     t.ly = p.ly * std::sqrt(f);
-    t.name = "box_" + folder_text(num(f));
-    t.setting = "box " + num(t.lx) + " x " + num(t.ly) + " d (" + num(f) + " of the area)";
+    t.name = "box_" + folder_text(num_text(f));
+    t.setting = "box " + num_text(t.lx) + " x " + num_text(t.ly) + " d (" + num_text(f) + " of the area)";
   });
   ladder("t_avg", o.t_avg, [&](TradeoffPoint& t, double f) {
     t.t_avg = p.t_measure * f;
-    t.name = "tavg_" + folder_text(num(f));
-    t.setting = "averaging " + num(t.t_avg) + " (" + num(f) + " of it)";
+    t.name = "tavg_" + folder_text(num_text(f));
+    t.setting = "averaging " + num_text(t.t_avg) + " (" + num_text(f) + " of it)";
   });
 
   auto make_spec = [&](const std::string& name) {
