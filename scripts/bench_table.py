@@ -114,8 +114,8 @@ def side_by_side(paths):
     print("| workload | KE check ChuteLab vs LAMMPS (max rel. diff.) | " + " | ".join(f"run {n}" for n in names) + " |")
     print("|---|---|" + "---|" * len(runs))
     for wname in runs[0]["workloads"]:
-        cells = [f"{d['workloads'][wname]['ke_check']['chutelab_vs_lammps']['max_rel_diff']:.1e}"
-                 if "chutelab_vs_lammps" in d["workloads"][wname].get("ke_check", {}) else "-" for d in runs]
+        checks = [d["workloads"].get(wname, {}).get("ke_check", {}).get("chutelab_vs_lammps") for d in runs]
+        cells = [f"{k['max_rel_diff']:.1e}" if k else "-" for k in checks]  # a run without that workload: -
         print(f"| {wname} | over the first {runs[0]['settings'].get('ke_check_steps', 1000)} steps | " + " | ".join(cells) + " |")
 
 
