@@ -114,9 +114,7 @@ RenderSection::~RenderSection() {
 }
 
 vtkSmartPointer<vtkGenericOpenGLRenderWindow> make_offscreen_window(int width, int height) {
-  EglContext& c = egl();
-  if (!c.error.empty()) throw RenderError("off-screen rendering unavailable: " + c.error);
-  if (!c.make_current()) throw RenderError("off-screen rendering: cannot make the EGL context current");
+  const RenderSection section;  // nested in the caller's: the context's checks, and bound here
   auto win = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   auto add = [&](unsigned long event, void (*fn)(vtkObject*, unsigned long, void*, void*)) {
     vtkNew<vtkCallbackCommand> cb;

@@ -28,12 +28,13 @@ def num(v):
 
 # Folder (and row filter) of each sweep the statements read, per layout.
 CONVERGED = "converged" in sys.argv[sys.argv.index("--layout") + 1:sys.argv.index("--layout") + 2] if "--layout" in sys.argv else False
-FOLDERS = {"phase_diagram": ("fig02-phase-diagram", None), "profiles_theta": ("fig03-07a-theta", None),
-           "profiles_height": ("fig03-07b-height", None), "profiles_stiffness": ("fig03-07c-stiffness", None),
+# Each sweep's candidate folders, the first with a table.csv winning.
+FOLDERS = {"phase_diagram": (["fig02-phase-diagram"], None), "profiles_theta": (["fig03-07a-theta"], None),
+           "profiles_height": (["fig03-07b-height"], None), "profiles_stiffness": (["fig03-07c-stiffness"], None),
            # Figs. 8-9 from fresh starts (fig08-09_mu.toml); failing those, the 27.5° chain of Fig. 10
            "mu_effect": (["fig08-09-mu", "fig08-10-mu"], lambda r: num(r.get("theta_deg")) == 27.5),
-           "mu_angles": ("fig08-10-mu", lambda r: num(r.get("theta_deg")) != 27.5),
-           "mu_effect_k0-10": ("fig08-10-mu-k0-10", None)}
+           "mu_angles": (["fig08-10-mu"], lambda r: num(r.get("theta_deg")) != 27.5),
+           "mu_effect_k0-10": (["fig08-10-mu-k0-10"], None)}
 EXCLUDED = {}  # sweep -> points left out because they never settled
 
 
@@ -41,8 +42,6 @@ def folder(sweep):
     if not (CONVERGED and sweep in FOLDERS):
         return sweep
     names = FOLDERS[sweep][0]
-    if isinstance(names, str):
-        return names
     return next((n for n in names if os.path.exists(os.path.join(ROOT, n, "table.csv"))), names[0])
 
 

@@ -22,6 +22,7 @@
 #include "bench/bench_worker.hpp"
 #include "bench/bench_workloads.hpp"
 #include "io/output_file.hpp"
+#include "measure/json_number.hpp"
 #include "run/install_paths.hpp"
 
 namespace chute {
@@ -304,9 +305,9 @@ json BenchStudy::handover_json() const {
   json per = json::array(), lo = json::array(), hi = json::array();
   int timed_out = 0, a_cpu = -1, b_cpu = -1;
   for (const auto& h : handovers) {
-    per.push_back(std::isfinite(h.ns) ? json(h.ns) : json(nullptr));
-    lo.push_back(std::isfinite(h.min_ns) ? json(h.min_ns) : json(nullptr));
-    hi.push_back(std::isfinite(h.max_ns) ? json(h.max_ns) : json(nullptr));
+    per.push_back(json_out::num(h.ns));
+    lo.push_back(json_out::num(h.min_ns));
+    hi.push_back(json_out::num(h.max_ns));
     timed_out += h.timed_out;
     a_cpu = h.cpu_a;
     b_cpu = h.cpu_b;

@@ -1,4 +1,5 @@
 #include "measure/timeseries_observer.hpp"
+#include "measure/json_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@
 namespace chute {
 
 nlohmann::json verdict_json(const RegimeVerdict& v) {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  using json_out::num;
   return {{"regime", to_string(v.regime)}, {"reason", v.reason},     {"t_from", num(v.t_from)},
           {"t_to", num(v.t_to)},           {"window", num(v.window)}, {"drift_vx", num(v.drift_vx)},
           {"drift_ke", num(v.drift_ke)},   {"vx_mean", num(v.vx_mean)}, {"ke_mean", num(v.ke_mean)},
