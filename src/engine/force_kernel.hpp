@@ -263,27 +263,27 @@ struct ForcePass {
     TallyT<Pack> ps;
     std::size_t k0 = 0;
     for (; k0 + LANES <= nk; k0 += LANES) {
-      alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], i3[LANES], j3[LANES], p3[LANES];
+      alignas(64) std::int32_t pi[LANES], ii[LANES], jj[LANES], p3[LANES];
       for (std::size_t l = 0; l < LANES; ++l) {
         pi[l] = PAIR[k0 + l];
         ii[l] = GI[k0 + l];
         jj[l] = J[pi[l]];
-        i3[l] = 3 * ii[l];
-        j3[l] = 3 * jj[l];
         p3[l] = hs * pi[l];
       }
-      auto gather3 = [&](const Vec3* a, const std::int32_t* idx3) __attribute__((always_inline)) {
-        const double* b = a->data();
-        return V3(gather(b, idx3), gather(b + 1, idx3), gather(b + 2, idx3));
+      // The 3-vectors by loads and a transposition (lanes.hpp), the scalars by gathers.
+      auto xyz = [&](const Vec3* a, const std::int32_t* idx) __attribute__((always_inline)) {
+        return gather_xyz(a->data(), idx);
       };
       const Pack shx([&](auto l) { return SX[pi[l]] * lx; });
       const Pack shy([&](auto l) { return SY[pi[l]] * ly; });
       const Pack ri = gather(R, ii), rj = gather(R, jj);
       const ContactGeometryT<V3> geo =
-          contact_geometry(gather3(X, i3), gather3(X, j3), V3{shx, shy, Pack(0.0)}, ri, rj, gather(M, ii), gather(M, jj),
-                           gather(IM, ii), gather(IM, jj), gather3(V, i3), gather3(V, j3), gather3(W, i3), gather3(W, j3), dtl);
+          contact_geometry(xyz(X, ii), xyz(X, jj), V3{shx, shy, Pack(0.0)}, ri, rj, gather(M, ii), gather(M, jj),
+                           gather(IM, ii), gather(IM, jj), xyz(V, ii), xyz(V, jj), xyz(W, ii), xyz(W, jj), dtl);
       V3 shear = V3::Zero();
-      if constexpr (hs > 0)
+      if constexpr (hs == 3)
+        shear = gather_xyz(HIST, pi);
+      else if constexpr (hs > 0)
         for (int c = 0; c < 3; ++c) shear[c] = gather(HIST + c, p3);
       const ContactResultT<V3> res = law.evaluate(geo, shear);
       const V3 force = res.fn * geo.n + res.ft;

@@ -10,6 +10,7 @@
 #define CHUTE_TOUCH_AVX512 1
 #endif
 
+#include "model/lanes.hpp"
 #include "model/vec.hpp"
 
 namespace chute {
@@ -57,15 +58,14 @@ std::size_t touching_pairs(const TouchInput& in, const TouchHistory& h, std::int
     for (; p + 8 <= p1; p += 8) {
       const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.row + p));
       const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j + p));
-      const __m256i i3 = _mm256_add_epi32(vi, _mm256_add_epi32(vi, vi));
-      const __m256i j3 = _mm256_add_epi32(vj, _mm256_add_epi32(vj, vj));
+      __m512d xi, yi, zi, xj, yj, zj;  // positions by loads and a transposition (model/lanes.hpp)
+      gather_xyz8(X, in.row + p, xi, yi, zi);
+      gather_xyz8(X, in.j + p, xj, yj, zj);
       const __m512d sx = to_pd(in.sx + p);
       const __m512d sy = to_pd(in.sy + p);
-      const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(gather(i3, X), gather(j3, X)),
-                                       _mm512_mul_pd(sx, lx));
-      const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(gather(i3, X + 1), gather(j3, X + 1)),
-                                       _mm512_mul_pd(sy, ly));
-      const __m512d dz = _mm512_sub_pd(gather(i3, X + 2), gather(j3, X + 2));
+      const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(xi, xj), _mm512_mul_pd(sx, lx));
+      const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(yi, yj), _mm512_mul_pd(sy, ly));
+      const __m512d dz = _mm512_sub_pd(zi, zj);
       const __m512d rs = _mm512_add_pd(gather(vi, in.r), gather(vj, in.r));
       const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
       const __mmask8 t = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
