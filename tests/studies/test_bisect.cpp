@@ -216,3 +216,50 @@ width = 6.0
   EXPECT_EQ(fs::last_write_time(t.dir / "out" / "H3_theta34" / "summary.json"), stamp);
   EXPECT_EQ(csv_row(read(t.dir / "out" / "theta_stop.csv"), 0), ts);
 }
+
+// A resumed sweep keeps the sweep file's order: a unit whose first runs are finished reads
+// them back and starts its first unfinished run before a later unit starts its first run
+// (with one job at a time; the units are ordered costliest first in the paper's Fig. 2).
+TEST(BisectSweep, ResumedUnitStartsItsNextRunBeforeLaterUnits) {
+  using namespace chute::sweep_test;
+  Tmp t;
+  write(t.dir / "tiny.toml", kTinyStaged);
+  auto sweep = [&](const std::string& heights, const std::string& width) {
+    return std::string(R"(name = "pd"
+base = "tiny.toml"
+figure = "phase_diagram"
+[fidelity]
+preset = "preview"
+k_n = 5.6e3
+n_c = 20
+lx = 6.0
+ly = 6.0
+erase_duration = 3.0
+relax_duration = 150.0
+measure_duration = 0.0
+[set]
+"base.cache_dir" = ")") + (t.dir / "cache").string() + R"("
+[[vary]]
+key = "box.h"
+values = )" + heights + R"(
+[bisect]
+keys = ["flow.theta_deg", "stage[1].theta_deg", "stage[2].theta_deg"]
+from = 34.0
+to = 10.0
+width = )" + width + "\n";
+  };
+  const std::string out = (t.dir / "out").string();
+  // First invocation: H = 3 only, a coarse bracket (its first runs).
+  write(t.dir / "coarse.toml", sweep("[3.0]", "12.0"));
+  std::string log;
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "coarse.toml").string() + " -J 1 --out " + out, &log), 0) << log;
+  const int coarse_runs = std::stoi(csv_row(read(t.dir / "out" / "theta_stop.csv"), 0).at("runs"));
+  // Second: a finer bracket for H = 3, and a second height after it.
+  write(t.dir / "fine.toml", sweep("[3.0, 2.0]", "6.0"));
+  ASSERT_EQ(sh(chutelab() + " sweep " + (t.dir / "fine.toml").string() + " -J 1 --out " + out, &log), 0) << log;
+  const auto first_start = log.find("start H");
+  ASSERT_NE(first_start, std::string::npos) << log;
+  EXPECT_EQ(log.compare(first_start, 8, "start H3"), 0) << "H = 2 started before H = 3's next run:\n" << log;
+  EXPECT_GT(std::stoi(csv_row(read(t.dir / "out" / "theta_stop.csv"), 0).at("runs")), coarse_runs);
+  EXPECT_EQ(csv_row(read(t.dir / "out" / "theta_stop.csv"), 1).at("status"), "bracketed");
+}

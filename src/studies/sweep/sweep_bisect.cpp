@@ -149,7 +149,11 @@ BisectRun run_bisections(const SweepSpec& s, const ExecOptions& o, std::size_t j
       finish(run, res);
       any = true;
     }
-    for (auto& u : units) {
+    // A unit's runs finished by an earlier invocation are read back one after the other, so
+    // that on a resumed sweep it starts its first unfinished run before the units after it
+    // (the costliest first, as the sweep file orders them).
+    for (std::size_t k = 0; k < units.size(); ++k) {
+      Unit& u = units[k];
       if (stop_requested() || u.running >= 0 || u.stopped || !pool.has_room()) continue;
       const auto angle = r.brackets[u.point].next();
       if (!angle) continue;
@@ -171,6 +175,7 @@ BisectRun run_bisections(const SweepSpec& s, const ExecOptions& o, std::size_t j
         res.exit_code = 0;
         summary_complete((fs::path(o.out_dir) / r.runs.points[run].name).string(), &res.summary);
         finish(run, res);
+        --k;  // this unit again: its next run
       } else if (plan.action == PointAction::Invalid) {
         PointResult res;
         res.status = "invalid";
