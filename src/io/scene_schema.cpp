@@ -137,6 +137,8 @@ std::vector<KeySpec> make_schema() {
        "until = \"decided\": a sustained flow has more kinetic energy per flowing grain than this", {}, false},
       {"regime.trend_window", K::Number, "150.0", 1.0, 1e7, "sqrt(d/g)",
        "until = \"relaxed\": trailing window of the trend test (measure/steady_trend.hpp)", {}, false},
+      {"regime.trend_window_max", K::Number, "0.0", 0.0, 1e7, "sqrt(d/g)",
+       "until = \"relaxed\": while noise leaves the trend undecided, the window doubles up to this (0 or <= trend_window: fixed)", {}, false},
       {"regime.trend_block", K::Number, "10.0", 0.01, 1e6, "sqrt(d/g)",
        "Trend test: length of the blocks whose means are fitted (longer than the correlation time)", {}, false},
       {"regime.trend_horizon", K::Number, "150.0", 0.0, 1e7, "sqrt(d/g)",

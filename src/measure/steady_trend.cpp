@@ -45,6 +45,7 @@ void block_means(const std::vector<double>& t, const std::vector<double>& y, dou
 TrendVerdict trend_test(const std::vector<double>& t, const std::vector<double>& y, double t_to,
                         const TrendParams& p, double floor) {
   TrendVerdict v;
+  v.window = p.window;
   std::vector<double> tc, ym;
   block_means(t, y, t_to - p.window, t_to, p.block, tc, ym);
   v.blocks = static_cast<int>(tc.size());
@@ -94,6 +95,19 @@ TrendVerdict trend_test(const std::vector<double>& t, const std::vector<double>&
   else
     v.trend = Trend::Undecided;
   return v;
+}
+
+TrendVerdict trend_test_growing(const std::vector<double>& t, const std::vector<double>& y, double t_from,
+                                double t_to, const TrendParams& p, double floor) {
+  const TrendVerdict base = trend_test(t, y, t_to, p, floor);
+  TrendParams q = p;
+  // (1e-9: a window that fits exactly is tried, whatever the rounding of t_to − t_from)
+  while (base.trend != Trend::Steady && 2.0 * q.window <= std::min(p.max_window, t_to - t_from) * (1 + 1e-9)) {
+    q.window *= 2.0;
+    const TrendVerdict longer = trend_test(t, y, t_to, q, floor);
+    if (longer.trend == Trend::Steady) return longer;
+  }
+  return base;
 }
 
 namespace {

@@ -22,6 +22,7 @@ struct TrendParams {
   double horizon = 150.0;  // assumed longest relaxation time, sqrt(d/g)
   double tol = 0.01;       // relative distance to the plateau accepted
   double z = 2.0;          // standard errors added to |slope|
+  double max_window = 0;   // trend_test_growing: the longest window tried (<= window: `window` only)
 };
 
 enum class Trend { Steady, Rising, Falling, Undecided, TooShort };
@@ -35,6 +36,7 @@ struct TrendVerdict {
   double drift = 0;        // slope · horizon / |mean|: the estimated relative distance to the plateau
   double drift_bound = 0;  // (|slope| + z σ) · horizon / |mean|
   int blocks = 0;
+  double window = 0;       // the trailing window the verdict is over
   std::string reason;
 };
 
@@ -42,6 +44,16 @@ struct TrendVerdict {
 // (a flow near rest is not divided by its own tiny speed).
 TrendVerdict trend_test(const std::vector<double>& t, const std::vector<double>& y, double t_to,
                         const TrendParams& p, double floor);
+
+// The trend test over a window that grows with the noise: when the trailing window p.window
+// is not steady, windows of 2, 4, ... times it are tried, up to p.max_window and never reaching
+// before t_from (the stage's start); the first that is steady is the verdict, else the verdict
+// of p.window (what the flow does now). A longer window is conservative on an approach to a
+// plateau (the line through more of an exponential approach is steeper than its end), so it
+// passes where the short one did not only when the short one's error was too large to bound
+// the trend (noise), not when the flow still relaxes.
+TrendVerdict trend_test_growing(const std::vector<double>& t, const std::vector<double>& y, double t_from,
+                                double t_to, const TrendParams& p, double floor);
 
 // Arrest that is for good (θ_stop brackets): the kinetic energy per grain is below ke_arrest on
 // average over the last arrest_time AND has not risen over the trailing decay_window: the mean of

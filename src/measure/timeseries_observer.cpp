@@ -57,8 +57,8 @@ TrendVerdict TimeSeriesObserver::trend_now(double now, bool kinetic_energy) cons
   TrendParams p = opt_.trend;
   if (kinetic_energy) p.tol *= 2.0;
   const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
-  return trend_test(series_.t, kinetic_energy ? series_.ke : series_.vx_mean, now, p,
-                    kinetic_energy ? opt_.regime.ke_arrest : v_floor);
+  return trend_test_growing(series_.t, kinetic_energy ? series_.ke : series_.vx_mean, stage_start_, now, p,
+                            kinetic_energy ? opt_.regime.ke_arrest : v_floor);
 }
 
 bool TimeSeriesObserver::relaxed_now(double now) const {
@@ -106,7 +106,7 @@ void TimeSeriesObserver::finish(const Snapshot& snap, nlohmann::json& summary) {
   if (series_.size() > 0) {
     const TrendVerdict tv = trend_now(snap.time, false);
     summary["trend_vx"] = {{"trend", to_string(tv.trend)}, {"drift", tv.drift}, {"drift_bound", tv.drift_bound},
-                           {"blocks", tv.blocks}, {"reason", tv.reason}};
+                           {"blocks", tv.blocks}, {"window", tv.window}, {"reason", tv.reason}};
   }
 }
 

@@ -27,6 +27,7 @@ TrendParams trend_params(const Scene& s) {
   p.horizon = s.num("regime.trend_horizon");
   p.tol = s.num("regime.trend_tol");
   p.z = s.num("regime.trend_z");
+  p.max_window = s.num("regime.trend_window_max");
   return p;
 }
 

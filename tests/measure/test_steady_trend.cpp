@@ -109,6 +109,67 @@ TEST(SteadyTrend, SlowGrowthIsRising) {
   }
 }
 
+// The window that grows with the noise (trend_test_growing): noise that leaves a plateau
+// undecided over 150 τ is steady over a longer window; an exponential approach is still not
+// relaxed before three time constants, nor further than the tolerance from its plateau; a slow
+// growth hidden by noise over 150 τ is never steady.
+TEST(SteadyTrend, GrowingWindowDecidesANoisyPlateau) {
+  TrendParams p;
+  p.max_window = 1200;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Series s = approach(1200, 0.0, 150, 0.2, seed);  // 20 % noise
+    EXPECT_EQ(trend_test(s.t, s.y, 1200, TrendParams{}, 1e-3).trend, Trend::Undecided) << "seed " << seed;
+    const TrendVerdict v = trend_test_growing(s.t, s.y, 0.0, 1200, p, 1e-3);
+    EXPECT_EQ(v.trend, Trend::Steady) << "seed " << seed << ": " << v.reason;
+    EXPECT_GE(v.window, 600.0);
+    // Never reaching before the stage's start: from t = 500 on only 600 τ may be used.
+    EXPECT_LE(trend_test_growing(s.t, s.y, 500.0, 1200, p, 1e-3).window, 600.0);
+  }
+  // max_window at or below window: the fixed test.
+  const Series s = approach(1200, 0.0, 150, 0.2, 1);
+  EXPECT_EQ(trend_test_growing(s.t, s.y, 0.0, 1200, TrendParams{}, 1e-3).trend, Trend::Undecided);
+}
+
+TEST(SteadyTrend, GrowingWindowStillWaitsForAnExponentialApproach) {
+  TrendParams p;
+  p.max_window = 600;
+  const double tau = 150.0;
+  for (double sigma : {0.01, 0.05}) {
+    for (double a : {0.3, -0.3}) {
+      for (unsigned seed = 1; seed <= 5; ++seed) {
+        const Series s = approach(2500, a, tau, sigma, seed);
+        double t = NAN;
+        for (std::size_t r = 0; r < s.t.size() && !std::isfinite(t); ++r)
+          if (s.t[r] >= p.window && trend_test_growing(s.t, s.y, 0.0, s.t[r], p, 1e-3).trend == Trend::Steady) t = s.t[r];
+        ASSERT_TRUE(std::isfinite(t)) << "sigma " << sigma << ", a = " << a << ", seed " << seed;
+        EXPECT_GE(t, 3.0 * tau) << "sigma " << sigma << ", a = " << a << ", seed " << seed;
+        EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << "sigma " << sigma << ", a = " << a << ", t = " << t;
+      }
+    }
+  }
+}
+
+TEST(SteadyTrend, GrowingWindowNeverPassesASlowGrowthUnderNoise) {
+  Series s;  // 2 % per 100 τ under 10 % noise
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (double t = 0; t <= 1000; t += kDt) {
+    s.t.push_back(t);
+    s.y.push_back(10.0 * (1.0 + 2e-4 * t) * (1.0 + noise(rng)));
+  }
+  TrendParams p;
+  p.max_window = 1000;
+  EXPECT_EQ(trend_test(s.t, s.y, 1000, TrendParams{}, 1e-3).trend, Trend::Undecided);
+  for (double t_to = 150; t_to <= 1000; t_to += 10) {
+    const TrendVerdict v = trend_test_growing(s.t, s.y, 0.0, t_to, p, 1e-3);
+    EXPECT_NE(v.trend, Trend::Steady) << "t = " << t_to << ": " << v.reason;
+  }
+  // The longest window shows the growth for what it is.
+  TrendParams longest;
+  longest.window = 600;
+  EXPECT_EQ(trend_test(s.t, s.y, 1000, longest, 1e-3).trend, Trend::Rising);
+}
+
 TEST(SteadyTrend, ArrestForGoodButNotAPause) {
   const ArrestParams p;  // 1e-4, 2, 20
   Series decay, pause;

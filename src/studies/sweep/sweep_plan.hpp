@@ -34,9 +34,9 @@ struct PointPlan {
 
 // The cost model of the dry run, measured on the development machine (docs/sweeps.md).
 struct CostModel {
-  // Rates of the engine as `chutelab bench` measured it (docs/performance.md: H = 20, 24°, one
-  // thread, particle-steps per CPU second, 26.6 M at k0/100 and 41.8 M at k0).
-  double rate = 26.6e6;          // particle-steps per second of one thread at k_ref (dense flow)
+  // Rates of the engine as `chutelab bench` measured it (docs/performance.md, run E: H = 20,
+  // 24°, one thread, particle-steps per CPU second, 33.4 M at k0/100 and 52.3 M at k0).
+  double rate = 33.4e6;          // particle-steps per second of one thread at k_ref (dense flow)
   double k_ref = 5.6e4;          // mg/d
   double rate_exponent = 0.098;  // rate ∝ (k_n / k_ref)^exponent: stiffer grains, fewer contacts
   double base_per_area_depth = 1.31;  // base grains per d² of base per d of base.depth
