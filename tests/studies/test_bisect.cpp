@@ -152,13 +152,10 @@ std::map<std::string, std::string> csv_row(const std::string& text, std::size_t 
   for (std::size_t i = 0; i < h.size() && i < v.size(); ++i) r[h[i]] = v[i];
   return r;
 }
-}  // namespace
 
-TEST(BisectSweep, TinyPileIsBracketedAndResumes) {
-  using namespace chute::sweep_test;
-  Tmp t;
-  write(t.dir / "tiny.toml", kTinyStaged);
-  write(t.dir / "sweep.toml", std::string(R"(name = "pd"
+// The tiny pile's phase-diagram sweep: heights (a TOML list) and the bracket's width.
+std::string bisect_sweep(const std::filesystem::path& cache, const std::string& heights, const std::string& width) {
+  return std::string(R"(name = "pd"
 base = "tiny.toml"
 figure = "phase_diagram"
 [fidelity]
@@ -171,16 +168,24 @@ erase_duration = 3.0
 relax_duration = 150.0
 measure_duration = 0.0
 [set]
-"base.cache_dir" = ")") + (t.dir / "cache").string() + R"("
+"base.cache_dir" = ")") + cache.string() + R"("
 [[vary]]
 key = "box.h"
-values = [3.0]
+values = )" + heights + R"(
 [bisect]
 keys = ["flow.theta_deg", "stage[1].theta_deg", "stage[2].theta_deg"]
 from = 34.0
 to = 10.0
-width = 6.0
-)");
+width = )" + width + "\n";
+}
+
+}  // namespace
+
+TEST(BisectSweep, TinyPileIsBracketedAndResumes) {
+  using namespace chute::sweep_test;
+  Tmp t;
+  write(t.dir / "tiny.toml", kTinyStaged);
+  write(t.dir / "sweep.toml", bisect_sweep(t.dir / "cache", "[3.0]", "6.0"));
   const std::string cmd = chutelab() + " sweep " + (t.dir / "sweep.toml").string() + " -j 1 --out " +
                           (t.dir / "out").string();
   std::string log;
@@ -225,28 +230,7 @@ TEST(BisectSweep, ResumedUnitStartsItsNextRunBeforeLaterUnits) {
   Tmp t;
   write(t.dir / "tiny.toml", kTinyStaged);
   auto sweep = [&](const std::string& heights, const std::string& width) {
-    return std::string(R"(name = "pd"
-base = "tiny.toml"
-figure = "phase_diagram"
-[fidelity]
-preset = "preview"
-k_n = 5.6e3
-n_c = 20
-lx = 6.0
-ly = 6.0
-erase_duration = 3.0
-relax_duration = 150.0
-measure_duration = 0.0
-[set]
-"base.cache_dir" = ")") + (t.dir / "cache").string() + R"("
-[[vary]]
-key = "box.h"
-values = )" + heights + R"(
-[bisect]
-keys = ["flow.theta_deg", "stage[1].theta_deg", "stage[2].theta_deg"]
-from = 34.0
-to = 10.0
-width = )" + width + "\n";
+    return bisect_sweep(t.dir / "cache", heights, width);
   };
   const std::string out = (t.dir / "out").string();
   // First invocation: H = 3 only, a coarse bracket (its first runs).
