@@ -18,6 +18,7 @@
 
 #include "bench/bench_run.hpp"
 #include "bench/bench_peers.hpp"
+#include "bench/bench_report.hpp"
 #include "bench/core_handover.hpp"
 #include "bench/bench_worker.hpp"
 #include "bench/bench_workloads.hpp"
@@ -141,7 +142,13 @@ struct BenchStudy {
   json handover_json() const;
   TimedRun timed_run(const BenchWorkload& w, const std::string& c, int t, std::int64_t nsteps, const std::string& tag);
   double rate(const TimedRun& r) const { return r.ok ? double(r.grains) * double(r.steps) / r.wall_s : 0.0; }
-  json workload_results(const BenchWorkload& w);  // and its rows of the table
+  json workload_results(const BenchWorkload& w);  // and its rows of the table (bench_report.hpp)
+  json workload_header(const BenchWorkload& w);
+  std::vector<std::string> shown_codes(const BenchWorkload& w) const;
+  json rates_of(const BenchWorkload& w, const std::vector<TimedRun>& rs, bool chutelab) const;
+  json results_of(const BenchWorkload& w) const;
+  void add_output_cost(const BenchWorkload& w, json& jw) const;
+  json ke_checks(const BenchWorkload& w) const;
   json workload_summary(const BenchWorkload& w);  // the ratios per repeat, with their spread
 
   static void log(const std::string& m) {
@@ -355,7 +362,8 @@ json BenchStudy::workload_summary(const BenchWorkload& w) {
   return j;
 }
 
-json BenchStudy::workload_results(const BenchWorkload& w) {
+// The workload's definition as bench.json records it.
+json BenchStudy::workload_header(const BenchWorkload& w) {
   json jw;
   jw["title"] = w.title;
   jw["data_file"] = data[w.name];
@@ -366,100 +374,113 @@ json BenchStudy::workload_results(const BenchWorkload& w) {
   const BenchPhysics& ph = phys[w.name];
   jw["physics"] = {{"k_n", ph.k_n}, {"k_t", ph.k_t}, {"gamma_n_per_mass", ph.gamma_n}, {"gamma_t", ph.gamma_t},
                    {"mu", ph.mu}, {"dt", ph.dt}, {"theta_deg", ph.theta_deg}, {"peer_skin", ph.skin}};
-  std::map<std::pair<std::string, int>, double> pss, cps;  // per wall second, per CPU second
+  return jw;
+}
+
+// The codes of the table: the peers, then the output-cost runs that ran.
+std::vector<std::string> BenchStudy::shown_codes(const BenchWorkload& w) const {
   std::vector<std::string> shown = codes;
   for (const auto& c : {obs_code, vtu_code, png_code})
     if (runs.count({w.name, c, cost_threads})) shown.push_back(c);
-  for (const auto& c : shown)
+  return shown;
+}
+
+// One code's runs at one thread count: medians of rate, time, memory over the repeats (and,
+// for ChuteLab, of its engine's bytes and resident memory added per grain).
+json BenchStudy::rates_of(const BenchWorkload& w, const std::vector<TimedRun>& rs, bool chutelab) const {
+  std::vector<double> walls, cpus, rss, growth, ebytes;
+  std::int64_t grains = 0, nsteps = 0, frames = 0;
+  for (const auto& r : rs)
+    if (r.ok) {
+      walls.push_back(r.wall_s);
+      if (r.cpu_s > 0) cpus.push_back(r.cpu_s);
+      rss.push_back(double(r.peak_rss_kb));
+      growth.push_back(r.rss_growth_kb);
+      ebytes.push_back(r.engine_bytes);
+      grains = r.grains;
+      nsteps = r.steps;
+      frames = r.frames;
+    }
+  if (walls.empty()) return nullptr;
+  const double wm = median(walls), work = double(grains) * double(nsteps);
+  const double spread = (*std::max_element(walls.begin(), walls.end()) -
+                         *std::min_element(walls.begin(), walls.end())) / wm;
+  json jr = {{"particle_steps_per_s", work / wm}, {"tau_per_s", double(nsteps) * phys.at(w.name).dt / wm},
+             {"wall_s", walls}, {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)},
+             {"grains", grains}, {"steps", nsteps}};
+  if (frames > 0) jr["frames"] = frames;
+  if (!cpus.empty()) {
+    jr["cpu_s"] = cpus;
+    jr["particle_steps_per_cpu_s"] = work / median(cpus);
+  }
+  if (chutelab) {
+    jr["engine_bytes_per_grain"] = median(ebytes) / double(grains);
+    jr["rss_growth_bytes_per_grain"] = median(growth) * 1024.0 / double(grains);
+  }
+  return jr;
+}
+
+// Per code and thread count: the rates, then the ratios to LAMMPS at the same count and the
+// speed-up from one to the most threads.
+json BenchStudy::results_of(const BenchWorkload& w) const {
+  json res = json::object();
+  for (const auto& c : shown_codes(w))
     for (int t : a.threads) {
       const auto it = runs.find({w.name, c, t});
       if (it == runs.end()) continue;
-      std::vector<double> walls, cpus, rss, growth, ebytes;
-      std::int64_t grains = 0, nsteps = 0, frames = 0;
-      for (const auto& r : it->second)
-        if (r.ok) {
-          walls.push_back(r.wall_s);
-          if (r.cpu_s > 0) cpus.push_back(r.cpu_s);
-          rss.push_back(double(r.peak_rss_kb));
-          growth.push_back(r.rss_growth_kb);
-          ebytes.push_back(r.engine_bytes);
-          grains = r.grains;
-          nsteps = r.steps;
-          frames = r.frames;
-        }
-      if (walls.empty()) continue;
-      const double wm = median(walls);
-      const double p = double(grains) * double(nsteps) / wm;
-      pss[{c, t}] = p;
-      const double spread = (*std::max_element(walls.begin(), walls.end()) -
-                             *std::min_element(walls.begin(), walls.end())) / wm;
-      json jr = {{"particle_steps_per_s", p}, {"tau_per_s", double(nsteps) * ph.dt / wm}, {"wall_s", walls},
-                 {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)}, {"grains", grains},
-                 {"steps", nsteps}};
-      if (frames > 0) jr["frames"] = frames;
-      if (!cpus.empty()) {
-        jr["cpu_s"] = cpus;
-        jr["particle_steps_per_cpu_s"] = double(grains) * double(nsteps) / median(cpus);
-        cps[{c, t}] = jr["particle_steps_per_cpu_s"].get<double>();
-      }
-      if (c.rfind("chutelab", 0) == 0) {
-        jr["engine_bytes_per_grain"] = median(ebytes) / double(grains);
-        jr["rss_growth_bytes_per_grain"] = median(growth) * 1024.0 / double(grains);
-      }
-      jw["results"][c][std::to_string(t)] = jr;
+      json jr = rates_of(w, it->second, c.rfind("chutelab", 0) == 0);
+      if (!jr.is_null()) res[c][std::to_string(t)] = jr;
     }
-  for (const auto& c : shown)
+  auto rate_at = [&](const std::string& c, int t, const char* what) {
+    const std::string ts = std::to_string(t);
+    return res.contains(c) && res[c].contains(ts) && res[c][ts].contains(what) ? res[c][ts][what].get<double>() : 0.0;
+  };
+  for (auto& [c, per_t] : res.items())
     for (int t : a.threads) {
-      if (!pss.count({c, t})) continue;
-      json& jr = jw["results"][c][std::to_string(t)];
-      double ratio = 0;
-      if (pss.count({"lammps", t})) jr["ratio_to_lammps"] = ratio = pss[{c, t}] / pss[{"lammps", t}];
-      double cratio = 0;
-      if (cps.count({c, t}) && cps.count({"lammps", t}))
-        jr["cpu_ratio_to_lammps"] = cratio = cps[{c, t}] / cps[{"lammps", t}];
-      if (t == max_threads && pss.count({c, 1}) && max_threads > 1)
-        jw["results"][c]["speedup_1_to_" + std::to_string(t)] = pss[{c, t}] / pss[{c, 1}];
-      char ratio_s[16] = "-", cpu_s[16] = "-", cratio_s[16] = "-";
-      if (ratio > 0) std::snprintf(ratio_s, sizeof ratio_s, "%.2fx", ratio);
-      if (cps.count({c, t})) std::snprintf(cpu_s, sizeof cpu_s, "%.3f", cps[{c, t}] / 1e6);
-      if (cratio > 0) std::snprintf(cratio_s, sizeof cratio_s, "%.2fx", cratio);
-      std::printf("%-17s %-18s %4d %14.3f %10.4f %8.1f%% %9s %9.1f %12s %9s\n", w.name.c_str(), c.c_str(), t,
-                  pss[{c, t}] / 1e6, jr["tau_per_s"].get<double>(), 100 * jr["spread"].get<double>(), ratio_s,
-                  jr["peak_rss_kb"].get<double>() / 1024.0, cpu_s, cratio_s);
+      const std::string ts = std::to_string(t);
+      if (!per_t.contains(ts)) continue;
+      json& jr = per_t[ts];
+      if (const double l = rate_at("lammps", t, "particle_steps_per_s"); l > 0)
+        jr["ratio_to_lammps"] = jr["particle_steps_per_s"].get<double>() / l;
+      if (const double l = rate_at("lammps", t, "particle_steps_per_cpu_s"); l > 0 && jr.contains("particle_steps_per_cpu_s"))
+        jr["cpu_ratio_to_lammps"] = jr["particle_steps_per_cpu_s"].get<double>() / l;
+      if (t == max_threads && max_threads > 1)
+        if (const double one = rate_at(c, 1, "particle_steps_per_s"); one > 0)
+          per_t["speedup_1_to_" + ts] = jr["particle_steps_per_s"].get<double>() / one;
     }
-  for (const auto& c : codes)
-    if (jw["results"].contains(c) && jw["results"][c].contains("speedup_1_to_" + std::to_string(max_threads)))
-      std::printf("%-17s %-18s speed-up 1 -> %d: %.2fx\n", w.name.c_str(), c.c_str(), max_threads,
-                  jw["results"][c]["speedup_1_to_" + std::to_string(max_threads)].get<double>());
-  if (pss.count({"chutelab", cost_threads}) && pss.count({obs_code, cost_threads})) {
-    // From CPU time where both runs have it (steadier on a shared machine), else wall time.
-    const std::string ts = std::to_string(cost_threads);
-    const bool cpu = cps.count({"chutelab", cost_threads}) && cps.count({obs_code, cost_threads});
-    const char* basis = cpu ? "CPU" : "wall";
-    auto secs = [&](const std::string& c) {
-      const json& jr = jw["results"][c][ts];
-      if (!cpu) return jr["median_wall_s"].get<double>();
-      std::vector<double> v = jr["cpu_s"].get<std::vector<double>>();
-      return median(v);
-    };
-    const double base = secs("chutelab"), with_obs = secs(obs_code);
-    const double cost = with_obs / base - 1.0;
-    jw["observer_cost_fraction"] = cost;
-    jw["output_cost_basis"] = basis;
-    std::printf("%-17s observers of the default scene (profile sampling etc.) cost %.1f%% (%s time, %d thread)\n",
-                w.name.c_str(), 100 * cost, basis, cost_threads);
-    // Per frame: the extra time over the observers-only run, over the frames written.
-    for (const auto& [c, what] : {std::pair{vtu_code, "VTU frame (grains + contacts)"}, std::pair{png_code, "PNG picture"}}) {
-      if (!jw["results"].contains(c) || !jw["results"][c].contains(ts)) continue;
-      const json& jr = jw["results"][c][ts];
-      if (cpu && !jr.contains("cpu_s")) continue;
-      const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, jr.value("frames", std::int64_t(1))));
-      jw[c == vtu_code ? "vtu_s_per_frame" : "png_s_per_frame"] = per;
-      std::printf("%-17s one %s costs %.3f s of %s time (%.0f steps' worth)\n", w.name.c_str(), what, per, basis,
-                  per / base * double(run_steps[{w.name, "chutelab", cost_threads}]));
-    }
+  return res;
+}
+
+// What output costs, on top of the plain step loop: the default scene's observers, and a VTU
+// frame or a PNG picture over the observers-only run (from CPU time where every run has it).
+void BenchStudy::add_output_cost(const BenchWorkload& w, json& jw) const {
+  const json& res = jw["results"];
+  const std::string ts = std::to_string(cost_threads);
+  auto has = [&](const std::string& c, const char* what) {
+    return res.contains(c) && res[c].contains(ts) && res[c][ts].contains(what);
+  };
+  if (!has("chutelab", "median_wall_s") || !has(obs_code, "median_wall_s")) return;
+  const bool cpu = has("chutelab", "cpu_s") && has(obs_code, "cpu_s");
+  auto secs = [&](const std::string& c) {
+    const json& jr = res[c][ts];
+    return cpu ? median(jr["cpu_s"].get<std::vector<double>>()) : jr["median_wall_s"].get<double>();
+  };
+  const double base = secs("chutelab"), with_obs = secs(obs_code);
+  jw["observer_cost_fraction"] = with_obs / base - 1.0;
+  jw["output_cost_basis"] = cpu ? "CPU" : "wall";
+  jw["output_cost_threads"] = cost_threads;
+  for (const auto& c : {vtu_code, png_code}) {
+    if (!has(c, "median_wall_s") || (cpu && !has(c, "cpu_s"))) continue;
+    const double per = (secs(c) - with_obs) / double(std::max<std::int64_t>(1, res[c][ts].value("frames", std::int64_t(1))));
+    const std::string key = c == vtu_code ? "vtu" : "png";
+    jw[key + "_s_per_frame"] = per;
+    jw[key + "_frame_in_steps"] = per / base * double(run_steps.at({w.name, "chutelab", cost_threads}));
   }
-  // Same physics: kinetic energy of the first repeat at 1 thread/process, against LAMMPS.
+}
+
+// Same physics: the kinetic energy of the first repeat at the first thread count against
+// LAMMPS's, and ChuteLab's at the most threads against its own at the first.
+json BenchStudy::ke_checks(const BenchWorkload& w) const {
   auto first_ok = [&](const std::string& c, int t) -> const TimedRun* {
     const auto it = runs.find({w.name, c, t});
     if (it == runs.end()) return nullptr;
@@ -467,19 +488,24 @@ json BenchStudy::workload_results(const BenchWorkload& w) {
       if (r.ok) return &r;
     return nullptr;
   };
+  json k = json::object();
   const int t0 = a.threads.front();
-  if (const TimedRun* ref = first_ok("lammps", t0)) {
+  if (const TimedRun* ref = first_ok("lammps", t0))
     for (const auto& c : {std::string("chutelab"), std::string("liggghts")})
-      if (const TimedRun* r = first_ok(c, t0)) {
-        const json k = ke_compare(*r, *ref, a.ke_check_steps);
-        jw["ke_check"][c + "_vs_lammps"] = k;
-        std::printf("%-17s KE check %s vs LAMMPS: max relative difference %.3g over %lld steps\n", w.name.c_str(),
-                    c.c_str(), k["max_rel_diff"].get<double>(), static_cast<long long>(k["last_step"].get<std::int64_t>()));
-      }
-  }
+      if (const TimedRun* r = first_ok(c, t0)) k[c + "_vs_lammps"] = ke_compare(*r, *ref, a.ke_check_steps);
   if (const TimedRun* r1 = first_ok("chutelab", t0))
     if (const TimedRun* r2 = first_ok("chutelab", max_threads); r2 && max_threads != t0)
-      jw["ke_check"]["chutelab_threads"] = ke_compare(*r2, *r1, a.ke_check_steps);
+      k["chutelab_threads"] = ke_compare(*r2, *r1, a.ke_check_steps);
+  return k;
+}
+
+json BenchStudy::workload_results(const BenchWorkload& w) {
+  json jw = workload_header(w);
+  jw["results"] = results_of(w);
+  add_output_cost(w, jw);
+  const json k = ke_checks(w);
+  if (!k.empty()) jw["ke_check"] = k;
+  print_workload(w.name, jw, shown_codes(w), a.threads, max_threads, codes);
   return jw;
 }
 
@@ -525,8 +551,7 @@ int BenchStudy::run() {
   out["settings"] = {{"omp_wait_policy", a.omp_wait_policy}, {"mpi_args", a.mpi_args},
                      {"ke_check_steps", a.ke_check_steps}, {"steps_scale", a.steps_scale},
                      {"min_seconds", a.quick ? 0.0 : a.min_seconds}};
-  std::printf("\n%-17s %-18s %4s %14s %10s %9s %9s %9s %12s %9s\n", "workload", "code", "thr", "M p-steps/s", "tau/s",
-              "spread", "vs LAMMPS", "RSS MB", "M p-st/CPU-s", "(vs LMP)");
+  print_rates_header();
   for (const auto& w : ws) out["workloads"][w.name] = workload_results(w);
   const std::string N = std::to_string(max_threads), lo = std::to_string(a.threads.front());
   std::printf("\nper repeat (runs of one repeat ran next to each other): median [min-max] over %d repeat(s)\n", repeats);
