@@ -14,6 +14,7 @@ declare -A FILE=(
   [fig02-phase-diagram]=fig02_phase_diagram.toml [fig03-07a-theta]=fig03-07a_theta.toml
   [fig03-07b-height]=fig03-07b_height.toml [fig03-07c-stiffness]=fig03-07c_stiffness.toml
   [fig08-09-mu]=fig08-09_mu.toml [fig08-10-mu]=fig08-10_mu.toml [fig08-10-mu-k0-10]=fig08-10_mu_k0-10.toml [validation]=validation.toml
+  [validation-growing]=validation_growing.toml
 )
 for dir in "${!FILE[@]}"; do
   [ -d "$ROOT/$dir" ] || continue
@@ -33,7 +34,9 @@ done_sweep() { grep -q "end ${FILE[$1]}: exit code [01]$" "$ROOT"/logs/lane-*.lo
 if done_sweep fig08-09-mu || done_sweep fig08-10-mu || done_sweep fig03-07c-stiffness || done_sweep fig02-phase-diagram; then
   python3 "$REPO/scripts/reproduction_check.py" "$ROOT" --layout converged > "$DEST/statements.md" || true
 fi
-if done_sweep validation; then
-  python3 "$REPO/scripts/validation_table.py" "$ROOT/validation" > "$DEST/validation.md" || true
-fi
+for v in validation validation-growing; do
+  if done_sweep $v; then
+    python3 "$REPO/scripts/validation_table.py" "$ROOT/$v" > "$DEST/$v.md" || true
+  fi
+done
 du -sh "$DEST"

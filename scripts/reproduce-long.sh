@@ -33,6 +33,7 @@ LANE_A=(
   "fig08-09_mu.toml fig08-09-mu 2"      # Figs. 8-9: nine fresh starts at 27.5° (2 jobs)
   "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
   "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
+  "validation_growing.toml validation-growing"  # the growing trend window, the 3 runs near θ_stop
 )
 # lane B: Fig. 2 (decided runs only: no measuring stage), then the profile figures, then k0/10
 LANE_B=(
