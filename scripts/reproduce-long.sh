@@ -26,22 +26,23 @@ mkdir -p "$ROOT/bin" "$ROOT/logs"
 # Each entry: sweep file, folder, and optionally the sweep's --jobs (default 1). Lane A runs at
 # autogroup nice 5, lane B at 8 (`nice` alone does not reach across sessions where the kernel
 # groups processes by session, as on the development machine): when the machine is busy, the
-# μ figures and Fig. 2 come first. Two entries may share a folder only in the same lane.
-# lane A: the μ figures (H = 20: 2,530 flowing grains, ~0.44 CPU s per τ at k0/100), then the
-# validation of the stopping rule (published from an earlier session: docs/reproduction/converged/)
+# μ figures come first. Two entries may share a folder only in the same lane.
+# Only what is not yet published under docs/reproduction/converged/ is listed; the published
+# sweeps (fig08-09_mu.toml, validation.toml, fig02_phase_diagram.toml; all done 2026-12-19/22)
+# come back by adding their entries again, or with `chutelab reproduce`, which runs every figure.
+# lane A: Fig. 10's chains (H = 20: 2,530 flowing grains; 0.42 CPU s per τ at k0/100 measured
+# before the kernel's loads by transposition of 2026-12-22, which take ~25 % off), then the
+# validation of the growing trend window
 LANE_A=(
-  "fig08-09_mu.toml fig08-09-mu 2"      # Figs. 8-9: nine fresh starts at 27.5° (2 jobs)
   "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
-  "validation.toml validation 2"        # 6 adaptive runs + 300 τ continuations (H = 20)
   "validation_growing.toml validation-growing"  # the growing trend window, the 3 runs near θ_stop
 )
-# lane B: Fig. 2 (decided runs only: no measuring stage), then the profile figures, then k0/10
+# lane B: the profile figures, then k0/10
 LANE_B=(
-  "fig02_phase_diagram.toml fig02-phase-diagram 2"  # theta_stop(H) by bisection, 7 heights
+  "fig03-07b_height.toml fig03-07b-height 2"  # H = 15 ... 50, fresh starts (2 jobs)
   "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
-  "fig03-07b_height.toml fig03-07b-height"        # H = 15 ... 50, fresh starts
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
-  "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
+  "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10 2"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
 
 run_lane() {  # name, nice level, then "file folder [jobs]" entries
