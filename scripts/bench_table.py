@@ -63,21 +63,28 @@ def main(path):
 
 def per_repeat(d):
     """Each repeat's speed-ups beside the core hand-over time measured just before it (bench.json
-    core_handover): on a VM the 2-thread figures move with it."""
+    core_handover) and, where the bench probed each run on several cores (core_handover_ns of a
+    result), just before ChuteLab's 2-thread run of that workload: on a VM the 2-thread figures
+    move with it."""
     ho = d.get("core_handover", {}).get("per_repeat", [])
     keys = [("chutelab_speedup_1_to_2", "ChuteLab 1 → 2"), ("lammps_speedup_1_to_2", "LAMMPS 1 → 2")]
     cols = [(w, k, label) for w in d["workloads"] for k, label in keys
             if d["workloads"][w].get("summary", {}).get(k, {}).get("per_repeat")]
     if not ho or not cols:
         return
-    print("\n| repeat | core hand-over (ns) | " + " | ".join(f"{w}: {label}" for w, k, label in cols) + " |")
-    print("|---|---|" + "---|" * len(cols))
+    runs = {w: d["workloads"][w].get("results", {}).get("chutelab", {}).get("2", {}).get("core_handover_ns")
+            for w in d["workloads"]}
+    probed = [w for w in d["workloads"] if runs[w]]
+    print("\n| repeat | core hand-over (ns) | " + "".join(f"{w}: hand-over before ChuteLab 2 thr (ns) | " for w in probed)
+          + " | ".join(f"{w}: {label}" for w, k, label in cols) + " |")
+    print("|---|---|" + "---|" * (len(probed) + len(cols)))
+    fmt = lambda x: "-" if x is None else f"{x:.0f}"
     for r in range(len(ho)):
-        cells = []
+        cells = [fmt(runs[w][r] if r < len(runs[w]) else None) for w in probed]
         for w, k, _ in cols:
             v = d["workloads"][w]["summary"][k]["per_repeat"]
             cells.append(f"{v[r]:.2f}×" if r < len(v) else "-")
-        print(f"| {r + 1} | {'-' if ho[r] is None else f'{ho[r]:.0f}'} | " + " | ".join(cells) + " |")
+        print(f"| {r + 1} | {fmt(ho[r])} | " + " | ".join(cells) + " |")
 
 
 def machine(d):

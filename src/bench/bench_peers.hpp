@@ -49,6 +49,7 @@ struct TimedRun {
   double engine_bytes = 0;     // ChuteLab only: Engine::memory_bytes()
   double rss_growth_kb = 0;    // ChuteLab only: resident memory added by the engine
   std::int64_t frames = 0;     // ChuteLab only: VTU or PNG frames written (output-cost runs)
+  double handover_ns = -1;     // runs on several cores: the core hand-over probed just before (-1: none)
   std::string log_file;
 };
 

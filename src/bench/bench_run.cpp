@@ -284,11 +284,16 @@ void BenchStudy::time_runs() {
         for (const auto& c : order) {
           const std::string tag = w.name + "-" + c + "-" + std::to_string(t) + "-r" + std::to_string(rep + 1);
           const std::string base = c.rfind("chutelab", 0) == 0 ? "chutelab" : c;
-          const TimedRun r = timed_run(w, c, t, run_steps[{w.name, base, t}], tag);
-          char line[300];
+          // The host may move the vCPUs between repeats and within one: a run on several cores
+          // is dated by a probe of its own (~50 ms), just before it.
+          const double ho = t > 1 ? measure_core_handover().ns : -1.0;
+          TimedRun r = timed_run(w, c, t, run_steps[{w.name, base, t}], tag);
+          r.handover_ns = std::isfinite(ho) ? ho : -1.0;
+          char line[300], probe[40] = "";
+          if (r.handover_ns > 0) std::snprintf(probe, sizeof probe, "  (hand-over %.0f ns)", r.handover_ns);
           if (r.ok)
-            std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s",
-                          rep + 1, repeats, w.name.c_str(), c.c_str(), t, r.wall_s, rate(r) / 1e6);
+            std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s%s",
+                          rep + 1, repeats, w.name.c_str(), c.c_str(), t, r.wall_s, rate(r) / 1e6, probe);
           else
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: FAILED (%s; log %s)", rep + 1, repeats,
                           w.name.c_str(), c.c_str(), t, r.error.c_str(), r.log_file.c_str());
@@ -389,6 +394,8 @@ std::vector<std::string> BenchStudy::shown_codes(const BenchWorkload& w) const {
 // for ChuteLab, of its engine's bytes and resident memory added per grain).
 json BenchStudy::rates_of(const BenchWorkload& w, const std::vector<TimedRun>& rs, bool chutelab) const {
   std::vector<double> walls, cpus, rss, growth, ebytes;
+  json probes = json::array();  // per repeat, failed runs included (the list lines up with repeats)
+  for (const auto& r : rs) probes.push_back(r.handover_ns > 0 ? json_out::num(r.handover_ns) : json(nullptr));
   std::int64_t grains = 0, nsteps = 0, frames = 0;
   for (const auto& r : rs)
     if (r.ok) {
@@ -409,6 +416,8 @@ json BenchStudy::rates_of(const BenchWorkload& w, const std::vector<TimedRun>& r
              {"wall_s", walls}, {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)},
              {"grains", grains}, {"steps", nsteps}};
   if (frames > 0) jr["frames"] = frames;
+  if (std::any_of(rs.begin(), rs.end(), [](const TimedRun& r) { return r.handover_ns > 0; }))
+    jr["core_handover_ns"] = probes;
   if (!cpus.empty()) {
     jr["cpu_s"] = cpus;
     jr["particle_steps_per_cpu_s"] = work / median(cpus);
