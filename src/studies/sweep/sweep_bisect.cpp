@@ -149,17 +149,17 @@ BisectRun run_bisections(const SweepSpec& s, const ExecOptions& o, std::size_t j
       finish(run, res);
       any = true;
     }
-    // A unit's runs finished by an earlier invocation are read back one after the other, so
-    // that on a resumed sweep it starts its first unfinished run before the units after it
-    // (the costliest first, as the sweep file orders them).
-    for (std::size_t k = 0; k < units.size(); ++k) {
-      Unit& u = units[k];
-      if (stop_requested() || u.running >= 0 || u.stopped || !pool.has_room()) continue;
+    // Gives unit u its next run. True when that run was finished by an earlier invocation and
+    // only read back: u is then asked again, so that on a resumed sweep it starts its first
+    // unfinished run before the units after it (the costliest first, as the sweep file orders
+    // them). False when it started a run, or has none to start now.
+    auto next_run = [&](Unit& u) {
+      if (stop_requested() || u.running >= 0 || u.stopped || !pool.has_room()) return false;
       const auto angle = r.brackets[u.point].next();
-      if (!angle) continue;
+      if (!angle) return false;
       if (replay_only && !is_finished(s, b, u, *angle, o.out_dir)) {
         u.stopped = true;
-        continue;
+        return false;
       }
       const std::size_t run = add_run(s, b, r, u, *angle, r.brackets[u.point].warm_start(), o.out_dir);
       unit_of[run] = std::size_t(&u - units.data());
@@ -168,25 +168,29 @@ BisectRun run_bisections(const SweepSpec& s, const ExecOptions& o, std::size_t j
       PointPlan& plan = r.plans[run];
       if (force && plan.action == PointAction::Skip) plan.action = PointAction::Run;
       any = true;
+      PointResult res;
       if (plan.action == PointAction::Skip) {  // finished by an earlier invocation
-        PointResult res;
         res.status = "ok";
         res.reused = true;
         res.exit_code = 0;
         summary_complete((fs::path(o.out_dir) / r.runs.points[run].name).string(), &res.summary);
         finish(run, res);
-        --k;  // this unit again: its next run
-      } else if (plan.action == PointAction::Invalid) {
-        PointResult res;
+        return true;
+      }
+      if (plan.action == PointAction::Invalid) {
         res.status = "invalid";
         res.error = plan.error;
         finish(run, res);
-      } else {
-        pool.start(run, plan.action);
-        u.running = long(run);
-        say("start " + r.runs.points[run].name + (plan.note.empty() ? "" : ": " + plan.note));
+        return false;
       }
-    }
+      pool.start(run, plan.action);
+      u.running = long(run);
+      say("start " + r.runs.points[run].name + (plan.note.empty() ? "" : ": " + plan.note));
+      return false;
+    };
+    for (auto& u : units)
+      while (next_run(u)) {
+      }
     bool pending = false;
     for (auto& u : units) pending = pending || u.running >= 0 || (!stop_requested() && !u.stopped && r.brackets[u.point].next());
     if (!pending && pool.running() == 0) break;
