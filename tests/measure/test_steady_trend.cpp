@@ -132,17 +132,18 @@ TEST(SteadyTrend, GrowingWindowDecidesANoisyPlateau) {
 
 TEST(SteadyTrend, GrowingWindowStillWaitsForAnExponentialApproach) {
   TrendParams p;
-  p.max_window = 600;
   const double tau = 150.0;
+  for (double max_window : {600.0, 1200.0})
   for (double sigma : {0.01, 0.05}) {
+    p.max_window = max_window;
     for (double a : {0.3, -0.3}) {
       for (unsigned seed = 1; seed <= 5; ++seed) {
         const Series s = approach(2500, a, tau, sigma, seed);
         double t = NAN;
         for (std::size_t r = 0; r < s.t.size() && !std::isfinite(t); ++r)
           if (s.t[r] >= p.window && trend_test_growing(s.t, s.y, 0.0, s.t[r], p, 1e-3).trend == Trend::Steady) t = s.t[r];
-        ASSERT_TRUE(std::isfinite(t)) << "sigma " << sigma << ", a = " << a << ", seed " << seed;
-        EXPECT_GE(t, 3.0 * tau) << "sigma " << sigma << ", a = " << a << ", seed " << seed;
+        ASSERT_TRUE(std::isfinite(t)) << "max " << max_window << ", sigma " << sigma << ", a = " << a << ", seed " << seed;
+        EXPECT_GE(t, 3.0 * tau) << "max " << max_window << ", sigma " << sigma << ", a = " << a << ", seed " << seed;
         EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << "sigma " << sigma << ", a = " << a << ", t = " << t;
       }
     }
