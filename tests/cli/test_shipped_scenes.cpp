@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,19 +16,12 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_util;
 
-std::string text_of(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 TEST(ShippedScenes, EverySceneAndSweepFileValidates) {
   const fs::path root = fs::path(test_paths::source_dir) / "scenes";
   int sweeps = 0, scenes = 0;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     if (e.path().extension() != ".toml") continue;
-    const std::string text = text_of(e.path());
+    const std::string text = read_file(e.path().string());
     if (text.find("\n[demo]") != std::string::npos) continue;
     const bool sweep = text.find("\n[[vary]]") != std::string::npos || text.rfind("base = ", 0) == 0 ||
                        text.find("\nbase = ") != std::string::npos;
