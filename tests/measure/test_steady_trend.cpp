@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "measure/steady_trend.hpp"
@@ -33,11 +34,13 @@ Series approach(double t_end, double a, double tau, double sigma, unsigned seed,
   return s;
 }
 
-// The first time (checked every kDt from the window's end on) at which the test says steady.
-double first_steady(const Series& s, const TrendParams& p) {
+// The first time (checked every kDt from the window's end on) at which the test says steady;
+// `growing`: the test whose window grows up to p.max_window, the stage starting at t = 0.
+double first_steady(const Series& s, const TrendParams& p, bool growing = false) {
   for (std::size_t r = 0; r < s.t.size(); ++r) {
     if (s.t[r] < p.window) continue;
-    if (trend_test(s.t, s.y, s.t[r], p, 1e-3).trend == Trend::Steady) return s.t[r];
+    const TrendVerdict v = growing ? trend_test_growing(s.t, s.y, 0.0, s.t[r], p, 1e-3) : trend_test(s.t, s.y, s.t[r], p, 1e-3);
+    if (v.trend == Trend::Steady) return s.t[r];
   }
   return NAN;
 }
@@ -133,18 +136,18 @@ TEST(SteadyTrend, GrowingWindowDecidesANoisyPlateau) {
 TEST(SteadyTrend, GrowingWindowStillWaitsForAnExponentialApproach) {
   TrendParams p;
   const double tau = 150.0;
-  for (double max_window : {600.0, 1200.0})
-  for (double sigma : {0.01, 0.05}) {
+  for (double max_window : {600.0, 1200.0}) {
     p.max_window = max_window;
-    for (double a : {0.3, -0.3}) {
-      for (unsigned seed = 1; seed <= 5; ++seed) {
-        const Series s = approach(2500, a, tau, sigma, seed);
-        double t = NAN;
-        for (std::size_t r = 0; r < s.t.size() && !std::isfinite(t); ++r)
-          if (s.t[r] >= p.window && trend_test_growing(s.t, s.y, 0.0, s.t[r], p, 1e-3).trend == Trend::Steady) t = s.t[r];
-        ASSERT_TRUE(std::isfinite(t)) << "max " << max_window << ", sigma " << sigma << ", a = " << a << ", seed " << seed;
-        EXPECT_GE(t, 3.0 * tau) << "max " << max_window << ", sigma " << sigma << ", a = " << a << ", seed " << seed;
-        EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << "sigma " << sigma << ", a = " << a << ", t = " << t;
+    for (double sigma : {0.01, 0.05}) {
+      for (double a : {0.3, -0.3}) {
+        for (unsigned seed = 1; seed <= 5; ++seed) {
+          const double t = first_steady(approach(2500, a, tau, sigma, seed), p, /*growing=*/true);
+          const std::string at = "max " + std::to_string(max_window) + ", sigma " + std::to_string(sigma) +
+                                 ", a = " + std::to_string(a) + ", seed " + std::to_string(seed);
+          ASSERT_TRUE(std::isfinite(t)) << at;
+          EXPECT_GE(t, 3.0 * tau) << at;
+          EXPECT_LE(std::fabs(a) * std::exp(-t / tau), p.tol) << at << ", t = " << t;
+        }
       }
     }
   }
