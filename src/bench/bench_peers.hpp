@@ -1,6 +1,7 @@
 #pragma once
 // Running the benchmark's codes as child processes: LAMMPS and LIGGGHTS from the input templates
 // in bench/, and ChuteLab's own timed worker. Finds the peers (never installs them).
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -49,7 +50,7 @@ struct TimedRun {
   double engine_bytes = 0;     // ChuteLab only: Engine::memory_bytes()
   double rss_growth_kb = 0;    // ChuteLab only: resident memory added by the engine
   std::int64_t frames = 0;     // ChuteLab only: VTU or PNG frames written (output-cost runs)
-  double handover_ns = -1;     // runs on several cores: the core hand-over probed just before (-1: none)
+  double handover_ns = NAN;    // runs on several cores: the core hand-over probed just before (NaN: none)
   std::string log_file;
 };
 

@@ -286,11 +286,11 @@ void BenchStudy::time_runs() {
           const std::string base = c.rfind("chutelab", 0) == 0 ? "chutelab" : c;
           // The host may move the vCPUs between repeats and within one: a run on several cores
           // is dated by a probe of its own (~50 ms), just before it.
-          const double ho = t > 1 ? measure_core_handover().ns : -1.0;
+          const double ho = t > 1 ? measure_core_handover().ns : NAN;
           TimedRun r = timed_run(w, c, t, run_steps[{w.name, base, t}], tag);
-          r.handover_ns = std::isfinite(ho) ? ho : -1.0;
+          r.handover_ns = ho;
           char line[300], probe[40] = "";
-          if (r.handover_ns > 0) std::snprintf(probe, sizeof probe, "  (hand-over %.0f ns)", r.handover_ns);
+          if (std::isfinite(ho)) std::snprintf(probe, sizeof probe, "  (hand-over %.0f ns)", ho);
           if (r.ok)
             std::snprintf(line, sizeof line, "  [%d/%d] %-17s %-18s %d thr/proc: %7.2f s  %7.3f M particle-steps/s%s",
                           rep + 1, repeats, w.name.c_str(), c.c_str(), t, r.wall_s, rate(r) / 1e6, probe);
@@ -395,7 +395,7 @@ std::vector<std::string> BenchStudy::shown_codes(const BenchWorkload& w) const {
 json BenchStudy::rates_of(const BenchWorkload& w, const std::vector<TimedRun>& rs, bool chutelab) const {
   std::vector<double> walls, cpus, rss, growth, ebytes;
   json probes = json::array();  // per repeat, failed runs included (the list lines up with repeats)
-  for (const auto& r : rs) probes.push_back(r.handover_ns > 0 ? json_out::num(r.handover_ns) : json(nullptr));
+  for (const auto& r : rs) probes.push_back(json_out::num(r.handover_ns));
   std::int64_t grains = 0, nsteps = 0, frames = 0;
   for (const auto& r : rs)
     if (r.ok) {
@@ -409,14 +409,13 @@ json BenchStudy::rates_of(const BenchWorkload& w, const std::vector<TimedRun>& r
       frames = r.frames;
     }
   if (walls.empty()) return nullptr;
-  const double wm = median(walls), work = double(grains) * double(nsteps);
-  const double spread = (*std::max_element(walls.begin(), walls.end()) -
-                         *std::min_element(walls.begin(), walls.end())) / wm;
+  const Spread wall = spread_of(walls);
+  const double wm = wall.median, work = double(grains) * double(nsteps);
   json jr = {{"particle_steps_per_s", work / wm}, {"tau_per_s", double(nsteps) * phys.at(w.name).dt / wm},
-             {"wall_s", walls}, {"median_wall_s", wm}, {"spread", spread}, {"peak_rss_kb", median(rss)},
+             {"wall_s", walls}, {"median_wall_s", wm}, {"spread", wall.rel()}, {"peak_rss_kb", median(rss)},
              {"grains", grains}, {"steps", nsteps}};
   if (frames > 0) jr["frames"] = frames;
-  if (std::any_of(rs.begin(), rs.end(), [](const TimedRun& r) { return r.handover_ns > 0; }))
+  if (std::any_of(rs.begin(), rs.end(), [](const TimedRun& r) { return std::isfinite(r.handover_ns); }))
     jr["core_handover_ns"] = probes;
   if (!cpus.empty()) {
     jr["cpu_s"] = cpus;
