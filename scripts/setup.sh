@@ -15,6 +15,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core  # off-screen rendering (render/)
   libcpp-httplib-dev  # HTTP of `chutelab serve` (src/classroom/lesson_server)
   chromium python3-websocket  # the browser test of the serve page (tests/browser/; skipped without chromium)
+  python3  # the scripts the tests run (reproduction_check.py, creep_fit.py; the standard library only)
 )
 missing=()
 for p in "${packages[@]}"; do
