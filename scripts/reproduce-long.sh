@@ -30,18 +30,19 @@ mkdir -p "$ROOT/bin" "$ROOT/logs"
 # Only what is not yet published under docs/reproduction/converged/ is listed; the published
 # sweeps (fig08-09_mu.toml, validation.toml, fig02_phase_diagram.toml; all done 2026-12-19/22)
 # come back by adding their entries again, or with `chutelab reproduce`, which runs every figure.
-# lane A: Fig. 10's chains (H = 20: 2,530 flowing grains; 0.42 CPU s per τ at k0/100 measured
-# before the kernel's loads by transposition of 2026-12-22, which take ~25 % off), then the
-# validation of the growing trend window
+# lane A: the stiffness chain (its k0 point costs ~10x per τ what k0/100 does), then the angle
+# chain at H = 50; then Fig. 10's chains (H = 20: 2,530 flowing grains, ~0.32 CPU s per τ at
+# k0/100)
 LANE_A=(
-  "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
-  "validation_growing.toml validation-growing"  # the growing trend window, the 3 runs near θ_stop
-)
-# lane B: the profile figures, then k0/10
-LANE_B=(
-  "fig03-07b_height.toml fig03-07b-height 2"  # H = 15 ... 50, fresh starts (2 jobs)
   "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
+  "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
+)
+# lane B: the height figure (the cheapest unpublished one), the validation of the growing trend
+# window, then k0/10
+LANE_B=(
+  "fig03-07b_height.toml fig03-07b-height 2"  # H = 15 ... 50, fresh starts (2 jobs)
+  "validation_growing.toml validation-growing"  # the growing trend window, the 3 runs near θ_stop
   "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10 2"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
 
