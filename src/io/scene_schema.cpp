@@ -99,7 +99,8 @@ std::vector<KeySpec> make_schema() {
        "Shortest block of the error estimate: blocks shorter than the flow's correlation time "
        "give errors that are too small"},
       {"profiles.wait_steady", K::Bool, "true", 0, 0, "",
-       "In a steady run, average only from the steady onset found in the time series"},
+       "In a steady run, average only from the steady onset found in the time series (not when "
+       "profiles.converge_tol > 0: an adaptive measurement averages the window its stopping rule judged)"},
       {"profiles.converge_tol", K::Number, "0.0", 0.0, 1.0, "",
        "End measuring stages early once every depth average has this relative error (0 = never)"},
       {"profiles.hist_bins", K::Integer, "10", 0, 1000, "",

@@ -68,7 +68,13 @@ ProfileReport ProfileObserver::report() const {
   std::size_t from = 0;
   bool steady = false;
   const std::size_t n = acc_.chunks().size();
-  if (opt_.wait_steady && v.regime == Regime::Steady && std::isfinite(v.steady_onset)) {
+  // An adaptive measurement (converge_tol > 0) ended because the errors over its whole window
+  // were small enough, after a relaxation judged by the stronger trend test: its averages are
+  // those of that window. Trimming it to the halves test's steady onset would report other
+  // numbers than the stopping rule judged, and in a noisy flow (a thin pile near θ_stop fails
+  // the halves test in many windows) keep only the last two blocks.
+  const bool trim = opt_.wait_steady && !(opt_.converge_tol > 0);
+  if (trim && v.regime == Regime::Steady && std::isfinite(v.steady_onset)) {
     from = acc_.first_chunk_from(v.steady_onset);
     // Keep at least two blocks so that errors exist.
     if (n >= 2 && from > n - 2) from = n - 2;

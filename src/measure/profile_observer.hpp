@@ -20,7 +20,7 @@ struct ProfileOptions {
   EstimatorContext est;       // theta_deg is taken from the measured snapshots
   int blocks = 16;            // jackknife blocks (between blocks and 2 × blocks are kept)
   std::int64_t block_samples = 1;  // samples per block at least (a minimum block duration)
-  bool wait_steady = true;    // steady runs: average only from the steady onset
+  bool wait_steady = true;    // steady runs: average only from the steady onset (not with converge_tol)
   double converge_tol = 0.0;  // relative error of the depth averages that ends a stage early
 };
 

@@ -8,6 +8,7 @@
 
 #include "measure/profile_observer.hpp"
 #include "measure/profile_sampler.hpp"
+#include "measure/timeseries_observer.hpp"
 #include "measure_fixtures.hpp"
 
 namespace chute {
@@ -328,6 +329,43 @@ TEST(ProfileObserver, ConvergesOnceEnoughBlocksHaveSmallErrors) {
     ProfileObserver never(o, nullptr);
     EXPECT_EQ(feed(never), -1) << tol;
   }
+}
+
+// A flow that accelerates early and is steady late: the halves test finds its steady onset late. A
+// fixed-window measurement (no converge_tol) averages from that onset; an adaptive one
+// (converge_tol > 0) reports the whole window its stopping rule judged, not its last blocks.
+TEST(ProfileObserver, AdaptiveMeasurementAveragesTheWholeWindow) {
+  SnapFixture f = sheared_layers(3, 4, 1.0, 1.0);
+  ProfileOptions o;
+  o.sampler.bins = DepthBins::make(1.0, 0.0);
+  o.est = context(f, o.sampler.bins);
+  o.blocks = 4;
+  o.block_samples = 2;
+  TimeSeriesOptions so;
+  so.regime.window = 8.0;  // 40 samples: windows of 8, onset on a grid of 1
+  auto report = [&](double converge_tol) {
+    o.converge_tol = converge_tol;
+    TimeSeriesObserver series(so);
+    ProfileObserver obs(o, &series);
+    for (int t = 0; t < 40; ++t) {
+      const double factor = t < 24 ? 1.0 + 0.05 * t : 2.2;  // a ramp until t = 24, then flat
+      for (std::size_t g = 0; g < f.g.size(); ++g) f.g.v[g].x() = factor * f.g.x[g].z();
+      const Snapshot s = f.snap(false, t);
+      series.observe(s);
+      obs.observe(s);
+    }
+    EXPECT_EQ(series.final_verdict().regime, Regime::Steady);
+    return obs.report();
+  };
+  const ProfileReport fixed = report(0.0), adaptive = report(0.02);
+  EXPECT_TRUE(fixed.from_steady_onset);
+  EXPECT_GE(fixed.t_start, 20.0);
+  EXPECT_FALSE(adaptive.from_steady_onset);
+  EXPECT_EQ(adaptive.t_start, 0.0);
+  EXPECT_EQ(adaptive.samples, 40);
+  // The whole window's mean factor: (24 × 1.575 + 16 × 2.2) / 40 = 1.825; V_x of the middle
+  // bin (z = 1.5) is that times 1.5.
+  EXPECT_NEAR(adaptive.value.prof.vx[1], 1.825 * 1.5, 1e-12);
 }
 
 TEST(ProfileObserver, ConvergedEndWithoutToleranceIsASceneError) {
