@@ -61,6 +61,25 @@ TrendVerdict TimeSeriesObserver::trend_now(double now, bool kinetic_energy) cons
                             kinetic_energy ? opt_.regime.ke_arrest : v_floor);
 }
 
+// The trend test over the whole last stage (the measuring window of the adaptive protocol): V_x
+// at the relaxation's tolerance, KE at twice it. A relaxation that reached its longest duration
+// without passing (noise hid the trend over its short window) still measured a steady flow when
+// the 800 τ or more measured show no trend: sweep_table.cpp calls that `steady_measured`.
+nlohmann::json TimeSeriesObserver::trend_over_last_stage(double now) const {
+  TrendParams p = opt_.trend;
+  p.window = now - stage_start_;
+  p.max_window = 0;
+  const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
+  const TrendVerdict vx = trend_test(series_.t, series_.vx_mean, now, p, v_floor);
+  p.tol *= 2.0;
+  const TrendVerdict ke = trend_test(series_.t, series_.ke, now, p, opt_.regime.ke_arrest);
+  auto one = [](const TrendVerdict& v) {
+    return nlohmann::json{{"trend", to_string(v.trend)}, {"drift", v.drift}, {"drift_bound", v.drift_bound},
+                          {"blocks", v.blocks}, {"window", v.window}};
+  };
+  return {{"steady", vx.trend == Trend::Steady && ke.trend == Trend::Steady}, {"vx", one(vx)}, {"ke", one(ke)}};
+}
+
 bool TimeSeriesObserver::relaxed_now(double now) const {
   if (now - stage_start_ < opt_.trend.window) return false;
   return trend_now(now, false).trend == Trend::Steady && trend_now(now, true).trend == Trend::Steady;
@@ -107,6 +126,7 @@ void TimeSeriesObserver::finish(const Snapshot& snap, nlohmann::json& summary) {
     const TrendVerdict tv = trend_now(snap.time, false);
     summary["trend_vx"] = {{"trend", to_string(tv.trend)}, {"drift", tv.drift}, {"drift_bound", tv.drift_bound},
                            {"blocks", tv.blocks}, {"window", tv.window}, {"reason", tv.reason}};
+    if (snap.time > stage_start_) summary["trend_measured"] = trend_over_last_stage(snap.time);
   }
 }
 

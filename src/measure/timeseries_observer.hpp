@@ -42,6 +42,8 @@ class TimeSeriesObserver : public Observer {
   // Relaxed (until = "relaxed"): the trend test passes on V_x and on the kinetic energy (at twice
   // the tolerance: KE ∝ V²) over a trailing window that lies wholly inside the current stage.
   bool relaxed_now(double now) const;
+  // The trend test (V_x, KE) over the whole current stage up to now: {"steady", "vx", "ke"}.
+  nlohmann::json trend_over_last_stage(double now) const;
   TrendVerdict trend_now(double now, bool kinetic_energy) const;
   // Arrested for good, not paused (steady_trend.hpp), judged inside the current stage.
   bool arrested_for_good_now(double now) const;

@@ -368,6 +368,39 @@ TEST(ProfileObserver, AdaptiveMeasurementAveragesTheWholeWindow) {
   EXPECT_NEAR(adaptive.value.prof.vx[1], 1.825 * 1.5, 1e-12);
 }
 
+// The trend test over the whole measuring stage (summary "trend_measured"): a noisy plateau
+// whose noise hides its trend over the relaxation's 150 τ window is steady over 800 τ; a flow
+// still approaching its plateau with a 150 τ time constant is not, however long the window.
+TEST(TimeSeriesObserver, TrendOverTheMeasuringStage) {
+  SnapFixture f = sheared_layers(3, 4, 1.0, 1.0);
+  auto run = [&](auto factor_at) {
+    TimeSeriesObserver obs(TimeSeriesOptions{});
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (int k = 0; k <= 2200; ++k) {  // every 0.5 τ: 300 τ of relaxation, then 800 τ measured
+      const double t = 0.5 * k;
+      const double factor = factor_at(t, N(rng));  // one per sample: the whole layer's noise
+      for (std::size_t g = 0; g < f.g.size(); ++g) f.g.v[g] = Vec3(factor * f.g.x[g].z(), 0, 0);
+      const Snapshot s = f.snap(false, t, /*measuring=*/t >= 300.0);
+      if (k == 0 || t == 300.0) obs.stage_begin(s);
+      obs.observe(s);
+    }
+    return obs;
+  };
+  // One shared factor per sample, 8 % noise: block means of 10 τ vary by ~1.8 %.
+  const TimeSeriesObserver plateau = run([](double, double n) { return 1.0 + 0.08 * n; });
+  EXPECT_EQ(plateau.trend_now(1100.0, false).trend, Trend::Undecided);  // 150 τ: noise too large
+  const nlohmann::json m = plateau.trend_over_last_stage(1100.0);
+  EXPECT_TRUE(m["steady"].get<bool>()) << m.dump();
+  EXPECT_NEAR(m["vx"]["window"].get<double>(), 800.0, 1.0);
+  EXPECT_LT(m["vx"]["drift_bound"].get<double>(), 0.01);
+  const TimeSeriesObserver approach =
+      run([](double t, double n) { return 1.0 - 0.3 * std::exp(-std::max(0.0, t - 300.0) / 150.0) + 0.08 * n; });
+  const nlohmann::json a = approach.trend_over_last_stage(1100.0);
+  EXPECT_FALSE(a["steady"].get<bool>()) << a.dump();
+  EXPECT_EQ(a["vx"]["trend"].get<std::string>(), "rising");
+}
+
 TEST(ProfileObserver, ConvergedEndWithoutToleranceIsASceneError) {
   const std::string dir = testing::temp_dir("converge-check");
   const std::string scene = testing::write_scene(dir, "c", testing::tiny_chute(3.0, R"(

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/sweep/sweep_plots.hpp"
+#include "studies/sweep/sweep_table.hpp"
 #include "studies/sweep/sweep_mpi.hpp"
 #include "sweep_test_util.hpp"
 
@@ -210,3 +211,22 @@ TEST(SweepRun, SweepFileErrorsExitWithCodeTwo) {
   EXPECT_NE(log.find("did you mean \"paper\""), std::string::npos) << log;
 }
 
+// What `settled` says of an adaptive run, from its summary: the relaxation's end, and, where it
+// reached its longest duration, whether the measuring window passed the trend test.
+TEST(SweepTable, SettledStateOfAdaptiveRuns) {
+  auto summary = [](const std::string& relax_end, const char* measured) {
+    nlohmann::json s = {{"stopping",
+                         {{"relax", {{"until", "relaxed"}, {"ended_by", relax_end}}},
+                          {"measure", {{"until", "measured"}, {"ended_by", "converged"}}}}}};
+    if (measured) s["trend_measured"] = {{"steady", std::string(measured) == "steady"}};
+    return s;
+  };
+  EXPECT_EQ(settled_state(summary("relaxed", nullptr)), "relaxed");
+  EXPECT_EQ(settled_state(summary("duration", nullptr)), "not_relaxed");
+  EXPECT_EQ(settled_state(summary("duration", "rising")), "not_relaxed");
+  EXPECT_EQ(settled_state(summary("duration", "steady")), "steady_measured");
+  EXPECT_EQ(flow_state(summary("duration", "steady")), "flowing");
+  EXPECT_EQ(flow_state(summary("duration", "rising")), "undecided");
+  EXPECT_EQ(settled_state(summary("arrested", nullptr)), "arrested");
+  EXPECT_EQ(settled_state(nlohmann::json{{"steps", 10}}), "");  // not an adaptive run
+}

@@ -121,14 +121,19 @@ std::string settled_state(const nlohmann::json& sum) {
   if (how == "arrested" || measure == "arrested") return "arrested";
   if (how == "relaxed") return "relaxed";
   if (how == "flowing") return "flowing";  // decided: a sustained flow
-  return until == "decided" ? "undecided" : "not_relaxed";  // the longest duration was reached
+  if (until == "decided") return "undecided";  // the longest duration was reached
+  // The longest relaxation was reached, but the measuring window (>= 800 τ in the adaptive
+  // protocol) itself passes the trend test: a steady flow was measured, its noise having hidden
+  // the trend over the relaxation's short window.
+  if (sum.contains("trend_measured") && sum["trend_measured"].value("steady", false)) return "steady_measured";
+  return "not_relaxed";
 }
 
 std::string flow_state(const nlohmann::json& sum) {
   if (!sum.is_object()) return "";
   // Adaptive runs: decided by what ended the relaxation (the trend test, or arrest for good).
   if (const std::string st = settled_state(sum); !st.empty())
-    return st == "arrested" ? "arrested" : st == "relaxed" || st == "flowing" ? "flowing" : "undecided";
+    return st == "arrested" ? "arrested" : st == "relaxed" || st == "flowing" || st == "steady_measured" ? "flowing" : "undecided";
   std::string verdict;
   if (sum.contains("regime")) {
     const auto& r = sum["regime"];

@@ -34,8 +34,9 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
 // "" without a summary.
 std::string flow_state(const nlohmann::json& summary);
 // Adaptive runs (relax stage until = "relaxed" or "decided"): "relaxed", "flowing" (decided: a
-// sustained flow), "arrested", "not_relaxed" or "undecided" (the longest duration was reached);
-// "" for other runs.
+// sustained flow), "arrested", "not_relaxed" or "undecided" (the longest duration was reached),
+// "steady_measured" (the longest relaxation was reached, but the trend test passes over the
+// whole measuring window: summary "trend_measured"); "" for other runs.
 std::string settled_state(const nlohmann::json& summary);
 
 // A number in the summary at a path ({"averages", "zeta"}); an object there gives its "value"
