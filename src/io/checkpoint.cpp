@@ -83,6 +83,8 @@ void write_checkpoint(const std::string& path, const EngineState& s, const RunRe
       f.attr("/checkpoint", "base_source", run.base_source);
       f.attr("/checkpoint", "base_build_s", run.base_build_s);
       f.attr("/checkpoint", "resumes", run.resumes);
+      f.attr("/checkpoint", "cpu_s", run.cpu_s);
+      f.attr("/checkpoint", "wall_s", run.wall_s);
       std::vector<std::string> names;
       f.group("/observers");
       for (const Checkpointable* o : observers) {
@@ -134,9 +136,11 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path), f_(op
     run_.base_source = f_.attr_str("/checkpoint", "base_source");
     run_.base_build_s = f_.attr_f64("/checkpoint", "base_build_s");
     run_.resumes = f_.attr_i64("/checkpoint", "resumes");
+    for (auto [name, v] : {std::pair{"cpu_s", &run_.cpu_s}, std::pair{"wall_s", &run_.wall_s}})
+      *v = f_.has_attr("/checkpoint", name) ? f_.attr_f64("/checkpoint", name) : 0.0;
     if (run_.threads < 1 || run_.threads > 4096 || run_.stage < 0 || run_.stage > (1 << 20) ||
         run_.stage_start_step < 0 || run_.stage_start_step > state_.step ||
-        run_.stage_end.size() != static_cast<std::size_t>(run_.stage) || run_.resumes < 0 ||
+        run_.stage_end.size() != static_cast<std::size_t>(run_.stage) || run_.resumes < 0 || !(run_.cpu_s >= 0) || !(run_.wall_s >= 0) ||
         !(run_.box.lx > 0) || !(run_.box.ly > 0) || !std::isfinite(run_.z_base))
       refuse("its protocol position or run record is inconsistent");
     if (!f_.exists("/observers")) refuse("it has no observers group");

@@ -37,6 +37,10 @@ struct RunRecord {
   std::string base_source;     // facts of the run's start, for summary.json
   double base_build_s = 0.0;
   std::int64_t resumes = 0;    // how often the run was continued before this checkpoint
+  // CPU and wall seconds the run's processes spent up to this checkpoint (its run loops): a
+  // resumed run's summary adds its own, so that cpu_s is what the run cost. Checkpoints written
+  // before 2026-12-24 lack them (read as 0).
+  double cpu_s = 0.0, wall_s = 0.0;
 };
 
 // Writes the checkpoint at path atomically (io/output_file: a temporary first, removed on

@@ -104,6 +104,8 @@ Run::Run(const RunArgs& a, RunOptions o) : opt_(std::move(o)), quiet_(a.quiet) {
     record_.base_source = old.base_source;
     record_.base_build_s = old.base_build_s;
     record_.resumes = old.resumes + 1;
+    record_.cpu_s = old.cpu_s;
+    record_.wall_s = old.wall_s;
     continues_state_ = true;
     EngineOptions eo;
     eo.threads = threads_;
@@ -226,8 +228,12 @@ nlohmann::json Run::summary(const RunOutcome& outcome) const {
   sum["steps"] = e.step();
   sum["neighbor_builds"] = e.neighbor_builds();
   sum["memory_bytes_per_grain"] = double(e.memory_bytes()) / double(e.grains().size());
-  sum["wall_s"] = outcome.wall_s;  // of this process (since the resume, when resumed)
-  sum["cpu_s"] = outcome.cpu_s;    // likewise; wall_s x threads overstates it on a loaded machine
+  // The whole run's: a resumed run adds the processes before it (up to their last checkpoint).
+  // cpu_s is the cost on a shared machine (wall_s x threads overstates it on a loaded one).
+  sum["wall_s"] = record_.wall_s + outcome.wall_s;
+  sum["cpu_s"] = record_.cpu_s + outcome.cpu_s;
+  sum["wall_s_this_process"] = outcome.wall_s;
+  sum["cpu_s_this_process"] = outcome.cpu_s;
   sum["particle_steps_per_s"] = outcome.particle_steps_per_s;
   sum["final_kinetic_energy"] = kinetic_energy(e.grains());
   sum["final_rotational_energy"] = rotational_energy(e.grains());

@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 
 RunCheckpoints::RunCheckpoints(const std::string& run_dir, std::size_t keep, RunRecord record,
                                const Engine& e, std::vector<const Checkpointable*> observers)
-    : dir_(folder(run_dir)), keep_(keep), record_(std::move(record)), e_(e), observers_(std::move(observers)) {}
+    : dir_(folder(run_dir)), keep_(keep), record_(std::move(record)), e_(e), observers_(std::move(observers)),
+      cpu0_(process_cpu_seconds()), wall0_(std::chrono::steady_clock::now()) {}
 
 void RunCheckpoints::write(const RunnerPosition& p) {
   RunRecord r = record_;
@@ -24,6 +25,8 @@ void RunCheckpoints::write(const RunnerPosition& p) {
   r.stage_start_step = p.stage_start_step;
   r.stage_end = p.stage_end;
   r.theta_deg = p.theta_deg;
+  r.cpu_s += process_cpu_seconds() - cpu0_;
+  r.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   const std::string file = dir_ + "/" + checkpoint_file_name(e_.step());
   try {
     std::error_code ec;

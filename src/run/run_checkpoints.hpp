@@ -1,6 +1,7 @@
 #pragma once
 // A run's checkpoints: the writer the Runner calls (periodically and when interrupted), and
 // the choice and checks of the checkpoint `chutelab run --resume RUN_DIR` continues from.
+#include <chrono>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,10 @@ class RunCheckpoints {
   std::vector<const Checkpointable*> observers_;
   std::string last_;
   std::int64_t last_step_ = -1;
+  // This process's clocks when it began: each checkpoint adds what it spent since to the
+  // record's cpu_s / wall_s (those of the processes before it).
+  double cpu0_;
+  std::chrono::steady_clock::time_point wall0_;
 };
 
 // The newest checkpoint of run_dir, verified, written for the scene in run_dir/scene.toml (and

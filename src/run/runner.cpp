@@ -9,13 +9,11 @@
 
 namespace chute {
 
-namespace {
 double process_cpu_seconds() {
   timespec ts{};
   ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
-}  // namespace
 
 Runner::Runner(Engine& e, std::vector<Stage> stages, Progress* progress)
     : e_(e), stages_(std::move(stages)), progress_(progress) {

@@ -28,6 +28,9 @@ struct RunnerPosition {  // where in the protocol the run is (saved in checkpoin
 // a run continued from what it saves repeats exactly what the uninterrupted run does next.
 using CheckpointHook = std::function<void(const RunnerPosition&)>;
 
+// CPU seconds of the whole process so far (every thread).
+double process_cpu_seconds();
+
 struct RunOutcome {
   double wall_s = 0;
   double cpu_s = 0;  // CPU time of the process (all threads) over the same span: the cost on a shared machine

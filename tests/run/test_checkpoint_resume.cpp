@@ -78,8 +78,12 @@ class Resume : public ::testing::Test {
     EXPECT_GE(files, 2u);  // final_state.h5 and scene.toml at least
     auto a = summary(ref), b = summary(dir);
     EXPECT_GE(b["resumes"].get<int>(), 1);
-    for (const char* k : {"wall_s", "cpu_s", "particle_steps_per_s", "memory_bytes_per_grain", "resumes", "base_source",
-                          "base_build_s"}) {
+    // The run's cost counts every process: the one stopped had stepped before its checkpoint.
+    EXPECT_GT(b["cpu_s"].get<double>(), b["cpu_s_this_process"].get<double>());
+    EXPECT_GT(b["wall_s"].get<double>(), b["wall_s_this_process"].get<double>());
+    EXPECT_EQ(a["cpu_s"].get<double>(), a["cpu_s_this_process"].get<double>());  // never resumed
+    for (const char* k : {"wall_s", "cpu_s", "wall_s_this_process", "cpu_s_this_process", "particle_steps_per_s",
+                          "memory_bytes_per_grain", "resumes", "base_source", "base_build_s"}) {
       a.erase(k);
       b.erase(k);
     }

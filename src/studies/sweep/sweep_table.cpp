@@ -29,7 +29,7 @@ const std::set<std::string> kSkipped = {
     "version", "scene", "seed", "N_flowing", "H_nominal", "theta_deg", "mu", "k_n", "k_t", "e_n", "dt",
     "damping", "t_contact", "z_base", "base_source", "base_build_s", "steps", "neighbor_builds",
     "memory_bytes_per_grain", "interrupted", "error", "box", "stages", "threads", "wall_s",
-    "cpu_s", "particle_steps_per_s"};
+    "cpu_s", "particle_steps_per_s", "wall_s_this_process", "cpu_s_this_process"};
 // The results the paper's figures read, first; the cost of the run, last.
 const std::vector<std::string> kFirst = {"regime", "averages", "bagnold"};
 const std::vector<std::string> kLast = {"threads", "wall_s", "cpu_s", "particle_steps_per_s"};
