@@ -8,7 +8,8 @@ writes them. With --layout converged it holds those of scenes/converged/ under t
 (fig02-phase-diagram/, fig08-10-mu/, ...: `chutelab reproduce` and scripts/reproduce-long.sh).
 Prints one markdown table row per statement: figure, statement, what was measured, verdict.
 Verdicts are drawn only from runs that settled (adaptive runs whose relaxation reached its longest
-duration, `settled = not_relaxed`, are left out and counted in a caveat row). Standard library
+duration and whose measured window did not pass the trend test either, `settled = not_relaxed`,
+are left out and counted in a caveat row; `steady_measured` runs count). Standard library
 only; it reads the sweeps' table.csv and each run's profiles.csv.
 """
 import csv
@@ -325,7 +326,7 @@ if mk:
 
 for sweep, pts in EXCLUDED.items():
     if pts:
-        rows.append(f"| {sweep} | (excluded) | {len(pts)} run(s) never relaxed within their longest relaxation and are left out of "
+        rows.append(f"| {sweep} | (excluded) | {len(pts)} run(s) never relaxed within their longest relaxation nor showed a steady measured window, and are left out of "
                     f"every verdict: {', '.join(pts)} | — |")
 
 print("| fig. | the paper says | this reproduction measured | verdict |")

@@ -164,8 +164,9 @@ std::string reproduction_report(const ReproduceOptions& o, const std::vector<Fig
   std::ostringstream md;
   md << "# Reproduction of the paper's figures (`chutelab reproduce --fidelity " << o.fidelity << "`)\n\n"
      << "Every figure from runs that reached their steady state: continuation chains, adaptive stopping "
-        "(docs/measurements.md), θ_stop by bisection (docs/sweeps.md). A run that never relaxed within its "
-        "longest relaxation (`settled = not_relaxed`) is drawn hollow and left out of every verdict.\n\n";
+        "(docs/measurements.md), θ_stop by bisection (docs/sweeps.md). A run whose relaxation reached its "
+        "longest duration counts when the trend test passes over its whole measured window (`settled = "
+        "steady_measured`); otherwise (`settled = not_relaxed`) it is drawn hollow and left out of every verdict.\n\n";
   std::map<std::string, std::vector<const FigureJob*>> by_folder;
   std::vector<std::string> order;
   for (const auto& j : jobs) {
