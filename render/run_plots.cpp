@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 
+#include "measure/settled_state.hpp"
 #include "render_error.hpp"
 
 namespace chute {
@@ -254,14 +255,9 @@ Figure parameter_figure(const std::vector<RunData>& runs, const std::string& par
   f.columns = std::min<int>(3, std::max<int>(1, int(quantities.size())));
   f.title = "depth averages (" + fmt(r.lo, "%.2g") + " H ≤ z ≤ " + fmt(r.hi, "%.2g") + " H) of " +
             std::to_string(runs.size()) + " runs against " + quantity_title(parameter);
-  // An adaptive run whose relaxation reached its longest duration never became steady: drawn
-  // hollow, apart from the others (docs/reproduction.md leaves it out of every verdict).
-  auto unsteady = [](const RunData& run) {
-    const auto& s = run.summary;
-    if (!s.contains("stopping") || !s["stopping"].contains("relax")) return false;
-    const auto& relax = s["stopping"]["relax"];
-    return relax.value("until", "") == "relaxed" && relax.value("ended_by", "") == "duration";
-  };
+  // An adaptive run that never became steady (settled = not_relaxed): drawn hollow, apart from
+  // the others (docs/reproduction.md leaves it out of every verdict).
+  auto unsteady = [](const RunData& run) { return never_steady(run.summary); };
   for (const auto& q : quantities) {
     std::vector<std::pair<double, double>> pts, hollow;
     for (const auto& run : runs) {

@@ -229,4 +229,8 @@ TEST(SweepTable, SettledStateOfAdaptiveRuns) {
   EXPECT_EQ(flow_state(summary("duration", "rising")), "undecided");
   EXPECT_EQ(settled_state(summary("arrested", nullptr)), "arrested");
   EXPECT_EQ(settled_state(nlohmann::json{{"steps", 10}}), "");  // not an adaptive run
+  // What the figures draw hollow (render/run_plots.cpp): only the runs never steady.
+  EXPECT_TRUE(never_steady(summary("duration", "rising")));
+  EXPECT_FALSE(never_steady(summary("duration", "steady")));
+  EXPECT_FALSE(never_steady(summary("relaxed", nullptr)));
 }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "measure/settled_state.hpp"
 #include "studies/sweep/sweep_exec.hpp"
 #include "studies/sweep/sweep_plan.hpp"
 #include "studies/sweep/sweep_spec.hpp"
@@ -33,11 +34,7 @@ SweepTable build_table(const SweepSpec& s, const std::vector<PointPlan>& plans,
 // that ended because the flow arrested, else the final kinetic energy per flowing grain.
 // "" without a summary.
 std::string flow_state(const nlohmann::json& summary);
-// Adaptive runs (relax stage until = "relaxed" or "decided"): "relaxed", "flowing" (decided: a
-// sustained flow), "arrested", "not_relaxed" or "undecided" (the longest duration was reached),
-// "steady_measured" (the longest relaxation was reached, but the trend test passes over the
-// whole measuring window: summary "trend_measured"); "" for other runs.
-std::string settled_state(const nlohmann::json& summary);
+// settled_state(summary): measure/settled_state.hpp.
 
 // A number in the summary at a path ({"averages", "zeta"}); an object there gives its "value"
 // or "mean". Empty when absent.
