@@ -69,6 +69,7 @@ nlohmann::json TimeSeriesObserver::trend_over_last_stage(double now) const {
   TrendParams p = opt_.trend;
   p.window = now - stage_start_;
   p.max_window = 0;
+  p.block = std::max(p.block, opt_.measured_block);
   const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
   const TrendVerdict vx = trend_test(series_.t, series_.vx_mean, now, p, v_floor);
   p.tol *= 2.0;

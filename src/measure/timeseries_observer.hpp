@@ -16,6 +16,10 @@ struct TimeSeriesOptions {
   TrendParams trend;          // the relaxation test of until = "relaxed" (steady_trend.hpp)
   double arrest_decay_window = 20.0;  // arrest for good: KE not rising over this (sqrt(d/g))
   FlowParams flow;            // a sustained flow, for until = "decided"
+  // Blocks of the trend over the measured window (trend_over_last_stage): at least as long as
+  // the error's blocks (profiles.block_time), which are longer than the flow's correlation
+  // time; 10 τ blocks understate the slope's error where V_x wanders over a hundred τ.
+  double measured_block = 0.0;
 };
 
 class TimeSeriesObserver : public Observer {

@@ -77,6 +77,7 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& scene, const 
   to.interval = steps(scene.num("timeseries.interval"));
   to.regime = regime_params(scene);
   to.trend = trend_params(scene);
+  to.measured_block = scene.num("profiles.block_time");
   to.arrest_decay_window = scene.num("regime.arrest_decay_window");
   to.flow.min_time = scene.num("regime.flow_window");
   to.flow.flow_ke = scene.num("regime.flow_ke");

@@ -373,8 +373,10 @@ TEST(ProfileObserver, AdaptiveMeasurementAveragesTheWholeWindow) {
 // still approaching its plateau with a 150 τ time constant is not, however long the window.
 TEST(TimeSeriesObserver, TrendOverTheMeasuringStage) {
   SnapFixture f = sheared_layers(3, 4, 1.0, 1.0);
-  auto run = [&](auto factor_at) {
-    TimeSeriesObserver obs(TimeSeriesOptions{});
+  auto run = [&](auto factor_at, double measured_block = 0.0) {
+    TimeSeriesOptions so;
+    so.measured_block = measured_block;
+    TimeSeriesObserver obs(so);
     std::mt19937_64 rng(3);
     std::normal_distribution<double> N(0.0, 1.0);
     for (int k = 0; k <= 2200; ++k) {  // every 0.5 τ: 300 τ of relaxation, then 800 τ measured
@@ -394,6 +396,11 @@ TEST(TimeSeriesObserver, TrendOverTheMeasuringStage) {
   EXPECT_TRUE(m["steady"].get<bool>()) << m.dump();
   EXPECT_NEAR(m["vx"]["window"].get<double>(), 800.0, 1.0);
   EXPECT_LT(m["vx"]["drift_bound"].get<double>(), 0.01);
+  EXPECT_EQ(m["vx"]["blocks"].get<int>(), 80);  // the trend test's 10 τ blocks
+  // With blocks as long as the profiles' error blocks (measured_block): 8 of 100 τ, still steady.
+  const nlohmann::json m100 = run([](double, double n) { return 1.0 + 0.08 * n; }, 100.0).trend_over_last_stage(1100.0);
+  EXPECT_EQ(m100["vx"]["blocks"].get<int>(), 8);
+  EXPECT_TRUE(m100["steady"].get<bool>()) << m100.dump();
   const TimeSeriesObserver approach =
       run([](double t, double n) { return 1.0 - 0.3 * std::exp(-std::max(0.0, t - 300.0) / 150.0) + 0.08 * n; });
   const nlohmann::json a = approach.trend_over_last_stage(1100.0);
