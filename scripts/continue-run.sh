@@ -6,6 +6,7 @@
 #   scripts/continue-run.sh RUN_DIR OUT_DIR [DURATION=300] [BINARY=build/chutelab]
 set -euo pipefail
 [ $# -ge 2 ] || { echo "usage: $0 RUN_DIR OUT_DIR [DURATION] [BINARY]" >&2; exit 2; }
+[ -d "$1" ] || { echo "error: $1: no such run folder" >&2; exit 2; }
 run=$(cd "$1" && pwd) out=$2 dur=${3:-300}
 bin=${4:-$(cd "$(dirname "$0")/.." && pwd)/build/chutelab}
 for f in scene.toml final_state.h5; do
