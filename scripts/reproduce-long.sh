@@ -28,20 +28,17 @@ mkdir -p "$ROOT/bin" "$ROOT/logs"
 # groups processes by session, as on the development machine): when the machine is busy, the
 # μ figures come first. Two entries may share a folder only in the same lane.
 # Only what is not yet published under docs/reproduction/converged/ is listed; the published
-# sweeps (fig08-09_mu.toml, validation.toml, fig02_phase_diagram.toml; all done 2026-12-19/22)
+# sweeps (fig08-09_mu.toml, validation.toml, fig02_phase_diagram.toml, done 2026-12-19/22;
+# fig03-07b_height.toml, fig03-07c_stiffness.toml, done 2026-12-24)
 # come back by adding their entries again, or with `chutelab reproduce`, which runs every figure.
-# lane A: the stiffness chain (its k0 point costs ~10x per τ what k0/100 does), then the angle
-# chain at H = 50; then Fig. 10's chains (H = 20: 2,530 flowing grains, ~0.32 CPU s per τ at
-# k0/100)
+# lane A: the angle chain at H = 50 (Figs. 3-7 (a), ~1.9 h of CPU), then Fig. 10's chains
+# (H = 20: 2,530 flowing grains, ~0.30 CPU s per τ at k0/100)
 LANE_A=(
-  "fig03-07c_stiffness.toml fig03-07c-stiffness"  # k0/100 -> k0/10 -> k0 chain (H = 20)
   "fig03-07a_theta.toml fig03-07a-theta"          # H = 50, chain 26° down to 21°
   "fig08-10_mu.toml fig08-10-mu 2"      # Fig. 10: a chain per angle (27.5°, 24°, 26°), forking at 0.5
 )
-# lane B: the height figure (the cheapest unpublished one), the validation of the growing trend
-# window, then k0/10
+# lane B: the validation of the growing trend window, then k0/10
 LANE_B=(
-  "fig03-07b_height.toml fig03-07b-height 2"  # H = 15 ... 50, fresh starts (2 jobs)
   "validation_growing.toml validation-growing"  # the growing trend window, the 3 runs near θ_stop
   "fig08-10_mu_k0-10.toml fig08-10-mu-k0-10 2"  # Figs. 8-10 at 27.5° at k0/10 (~2.5x the cost per τ)
 )
