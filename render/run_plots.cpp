@@ -255,14 +255,13 @@ Figure parameter_figure(const std::vector<RunData>& runs, const std::string& par
   f.columns = std::min<int>(3, std::max<int>(1, int(quantities.size())));
   f.title = "depth averages (" + fmt(r.lo, "%.2g") + " H ≤ z ≤ " + fmt(r.hi, "%.2g") + " H) of " +
             std::to_string(runs.size()) + " runs against " + quantity_title(parameter);
-  // An adaptive run that never became steady (settled = not_relaxed): drawn hollow, apart from
-  // the others (docs/reproduction.md leaves it out of every verdict).
-  auto unsteady = [](const RunData& run) { return never_steady(run.summary); };
   for (const auto& q : quantities) {
+    // An adaptive run that never became steady (settled = not_relaxed): drawn hollow, apart
+    // from the others (docs/reproduction.md leaves it out of every verdict).
     std::vector<std::pair<double, double>> pts, hollow;
     for (const auto& run : runs) {
       const double x = summary_number(run.summary, parameter), y = run_quantity(run, q, r);
-      if (std::isfinite(x) && std::isfinite(y)) (unsteady(run) ? hollow : pts).push_back({x, y});
+      if (std::isfinite(x) && std::isfinite(y)) (never_steady(run.summary) ? hollow : pts).push_back({x, y});
     }
     std::sort(pts.begin(), pts.end());
     Panel p;

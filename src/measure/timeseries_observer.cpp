@@ -8,6 +8,13 @@
 
 namespace chute {
 
+namespace {
+nlohmann::json trend_json(const TrendVerdict& v) {
+  return {{"trend", to_string(v.trend)}, {"drift", v.drift}, {"drift_bound", v.drift_bound},
+          {"blocks", v.blocks}, {"window", v.window}};
+}
+}  // namespace
+
 nlohmann::json verdict_json(const RegimeVerdict& v) {
   using json_out::num;
   return {{"regime", to_string(v.regime)}, {"reason", v.reason},     {"t_from", num(v.t_from)},
@@ -53,32 +60,30 @@ bool TimeSeriesObserver::steady_now(double now) const {
   return stage_verdict(now).regime == Regime::Steady;
 }
 
-TrendVerdict TimeSeriesObserver::trend_now(double now, bool kinetic_energy) const {
-  TrendParams p = opt_.trend;
+// V_x at the tolerance, KE at twice it (KE ∝ V²), inside the current stage; neither divided by
+// a mean below its scale of arrest.
+TrendVerdict TimeSeriesObserver::trend_of(double now, bool kinetic_energy, TrendParams p) const {
   if (kinetic_energy) p.tol *= 2.0;
   const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
   return trend_test_growing(series_.t, kinetic_energy ? series_.ke : series_.vx_mean, stage_start_, now, p,
                             kinetic_energy ? opt_.regime.ke_arrest : v_floor);
 }
 
+TrendVerdict TimeSeriesObserver::trend_now(double now, bool kinetic_energy) const {
+  return trend_of(now, kinetic_energy, opt_.trend);
+}
+
 // The trend test over the whole last stage (the measuring window of the adaptive protocol): V_x
 // at the relaxation's tolerance, KE at twice it. A relaxation that reached its longest duration
 // without passing (noise hid the trend over its short window) still measured a steady flow when
-// the 800 τ or more measured show no trend: sweep_table.cpp calls that `steady_measured`.
+// the 800 τ or more measured show no trend: settled_state.cpp calls that `steady_measured`.
 nlohmann::json TimeSeriesObserver::trend_over_last_stage(double now) const {
   TrendParams p = opt_.trend;
   p.window = now - stage_start_;
-  p.max_window = 0;
+  p.max_window = 0;  // that window only
   p.block = std::max(p.block, opt_.measured_block);
-  const double v_floor = std::sqrt(2.0 * opt_.regime.ke_arrest);
-  const TrendVerdict vx = trend_test(series_.t, series_.vx_mean, now, p, v_floor);
-  p.tol *= 2.0;
-  const TrendVerdict ke = trend_test(series_.t, series_.ke, now, p, opt_.regime.ke_arrest);
-  auto one = [](const TrendVerdict& v) {
-    return nlohmann::json{{"trend", to_string(v.trend)}, {"drift", v.drift}, {"drift_bound", v.drift_bound},
-                          {"blocks", v.blocks}, {"window", v.window}};
-  };
-  return {{"steady", vx.trend == Trend::Steady && ke.trend == Trend::Steady}, {"vx", one(vx)}, {"ke", one(ke)}};
+  const TrendVerdict vx = trend_of(now, false, p), ke = trend_of(now, true, p);
+  return {{"steady", vx.trend == Trend::Steady && ke.trend == Trend::Steady}, {"vx", trend_json(vx)}, {"ke", trend_json(ke)}};
 }
 
 bool TimeSeriesObserver::relaxed_now(double now) const {
@@ -125,8 +130,8 @@ void TimeSeriesObserver::finish(const Snapshot& snap, nlohmann::json& summary) {
     summary["stopping"] = stopping_json(summary["stages"], prev_stage_start_, stage_start_, snap.time);
   if (series_.size() > 0) {
     const TrendVerdict tv = trend_now(snap.time, false);
-    summary["trend_vx"] = {{"trend", to_string(tv.trend)}, {"drift", tv.drift}, {"drift_bound", tv.drift_bound},
-                           {"blocks", tv.blocks}, {"window", tv.window}, {"reason", tv.reason}};
+    summary["trend_vx"] = trend_json(tv);
+    summary["trend_vx"]["reason"] = tv.reason;
     if (snap.time > stage_start_) summary["trend_measured"] = trend_over_last_stage(snap.time);
   }
 }

@@ -55,6 +55,7 @@ class TimeSeriesObserver : public Observer {
   bool sustained_now(double now) const;
 
  private:
+  TrendVerdict trend_of(double now, bool kinetic_energy, TrendParams p) const;
   TimeSeriesOptions opt_;
   TimeSeries series_;
   double stage_start_ = 0.0;
